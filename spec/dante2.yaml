@@ -48,6 +48,8 @@ robot:
 
 messages:
   capacity: 4
+  max_delay: 0              # the world waits for the network to settle (see spec/hexapod.yaml)
+  response_bound: 1
 
 behaviors:
   # Section 2.1: contact foot moves a supporting foot down until contact is restored.

@@ -69,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
     from hexnet import __version__
 
     p = _Parser(prog="hexnet", description="Formally modeled behavior networks for legged robots: "
-                "lint, draw, format and run YAML behavior networks (model checking is the next milestone).",
+                "lint, draw, format, model-check and run YAML behavior networks.",
                 epilog="Exit codes: 0 ok, 1 findings, 2 unloadable input or usage error, 3 inconclusive, "
                        "4 internal error. Run 'hexnet COMMAND --help' for a command's options.")
     p.add_argument("--version", action="version", version=f"hexnet {__version__}")
@@ -154,6 +154,59 @@ def build_parser() -> argparse.ArgumentParser:
     group.add_argument("--check", action="store_true", help="exit 1 if the file is not in canonical form")
     group.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     fmt.set_defaults(func=cmd_fmt)
+
+    check = sub.add_parser(
+        "check", help="model-check a network: safety, deadlock, bump response, liveness, gaits",
+        description="Explore every state of the network under asynchronous message delivery (breadth-first) "
+        "and check its properties: the spec's invariants and the built-ins (adjacent legs never both free, "
+        "free/contact exclusive, CoG inside the support polygon, no leg recovered twice in a row, no deadlock, "
+        "bounded FIFOs, bump response, every leg recovers, gait cycles, gait switching). A violation prints "
+        "the shortest sequence of events that reaches it, with the YAML location of every link involved.",
+        epilog="Exit codes: 0 every property holds, 1 some property is violated, 2 the spec cannot be loaded "
+               "or a usage error, 3 inconclusive (a budget ran out: what was covered is reported).")
+    check.add_argument("path", help="the spec file")
+    check.add_argument("--mode", choices=["async", "sync"], default="async",
+                       help="message delivery: async (a send and its delivery are separate events; default) "
+                            "or sync (delivered within the step)")
+    check.add_argument("--property", action="append", default=[], metavar="NAME",
+                       help="check only this property (repeatable); --list-properties names them")
+    check.add_argument("--list-properties", action="store_true", help="list the properties of the spec and exit")
+    check.add_argument("--max-delay", default=None, metavar="K",
+                       help="world events a message in flight may be overtaken by: a number, or 'unbounded' "
+                            "(default: the spec's messages.max_delay)")
+    check.add_argument("--environment", default="bump,slip", metavar="LIST",
+                       help="environment events to explore: any of bump, slip (slip and crumble), "
+                            "'none', and 'unguarded' to allow slips beside lifted legs (default: bump,slip)")
+    check.add_argument("--max-states", type=int, default=None, metavar="N", help="stop after N states (exit 3)")
+    check.add_argument("--max-memory", type=parse_size, default=None, metavar="SIZE",
+                       help="stop when the search holds this much memory, e.g. 500MB (exit 3)")
+    check.add_argument("--timeout", type=float, default=None, metavar="S", help="stop after S seconds (exit 3)")
+    check.add_argument("--max-depth", type=int, default=None, metavar="D", help="stop at depth D (exit 3)")
+    check.add_argument("--format", choices=["text", "json"], default="text", help="output format (default text)")
+    check.add_argument("--backend", choices=["native", "spin"], default="native",
+                       help="native (default) or spin (exports Promela and runs Debian's spin)")
+    check.add_argument("--trace-out", metavar="FILE",
+                       help="save the first counterexample as JSON (replay it with 'hexnet replay FILE')")
+    check.add_argument("--trace-plot", metavar="FILE", help="draw the first counterexample as a basogram (.png/.svg)")
+    check.set_defaults(func=cmd_check)
+
+    replay = sub.add_parser("replay", help="replay a saved counterexample and show that it still fails",
+                            description="Replay a counterexample saved by 'hexnet check --trace-out' against "
+                            "the spec it names (or --spec), event by event, and report the violation it reaches.",
+                            epilog="Exit codes: 0 the trace replays and reaches no violation, 1 it reproduces "
+                                   "a violation, 2 the trace or spec cannot be loaded or an event is impossible.")
+    replay.add_argument("trace", help="a counterexample JSON file")
+    replay.add_argument("--spec", help="the spec to replay against (default: the one recorded in the trace)")
+    replay.set_defaults(func=cmd_replay)
+
+    export = sub.add_parser("export", help="export a network's model (promela for SPIN)",
+                            description="Write the network as a model for another tool. 'promela' writes a "
+                            "Promela model equivalent to the native checker's (geometry as precomputed "
+                            "tables of stable support sets).")
+    export.add_argument("format", choices=["promela"], help="the model language")
+    export.add_argument("path", help="the spec file")
+    export.add_argument("-o", "--output", help="output file (default: stdout)")
+    export.set_defaults(func=cmd_export)
     return p
 
 
@@ -316,6 +369,163 @@ def cmd_terrain(args) -> int:
         print(f"hexnet terrain: {exc}", file=sys.stderr)
         return EXIT_INPUT
     print(f"{len(terrain.rocks)} rocks on {size[0]:g} x {size[1]:g} m; wrote {', '.join(str(p) for p in written)}")
+    return EXIT_OK
+
+
+def _load_for_check(path: str):
+    """Load and compile a spec for checking: lint findings are not bad input, unloadable specs are."""
+    from hexnet.compiler import compile as compile_spec
+    from hexnet.diagnostics import Severity
+    from hexnet.errors import SpecError
+    from hexnet.spec import check
+
+    spec, diags = check(path)
+    if spec is not None:
+        try:
+            return compile_spec(spec)
+        except SpecError as exc:
+            diags = list(diags) + list(exc.diagnostics)
+    for d in sorted((d for d in diags if d.severity is Severity.ERROR), key=lambda d: d.sort_key()):
+        print(d.format(), file=sys.stderr)
+    print(f"hexnet: {path}: cannot be checked until these are fixed", file=sys.stderr)
+    return None
+
+
+def _check_options(args):
+    from hexnet.semantics import Mode
+    from verify.check import Options
+    from verify.model import Environment
+    from verify.search import Budget
+
+    delay: object = "spec"
+    if args.max_delay is not None:
+        if args.max_delay == "unbounded":
+            delay = None
+        elif args.max_delay.isdigit():
+            delay = int(args.max_delay)
+        else:
+            raise _UsageExit(f"--max-delay must be a number or 'unbounded', not {args.max_delay!r}")
+    words = {w.strip() for w in args.environment.split(",") if w.strip()}
+    bad = words - {"bump", "slip", "crumble", "none", "unguarded"}
+    if bad:
+        raise _UsageExit(f"--environment: unknown event {sorted(bad)[0]!r} (use bump, slip, none, unguarded)")
+    env = Environment(bumps="bump" in words, slips=bool(words & {"slip", "crumble"}),
+                      guarded_slips="unguarded" not in words)
+    for name in ("max_states", "max_depth"):
+        value = getattr(args, name)
+        if value is not None and value < 1:
+            raise _UsageExit(f"--{name.replace('_', '-')} must be at least 1")
+    if args.timeout is not None and args.timeout <= 0:
+        raise _UsageExit("--timeout must be positive")
+    budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
+    return Options(Mode(args.mode), tuple(args.property), budget, env, delay)
+
+
+class _UsageExit(Exception):
+    pass
+
+
+def cmd_check(args) -> int:
+    import json
+
+    graph = _load_for_check(args.path)
+    if graph is None:
+        return EXIT_INPUT
+    from hexnet.errors import UsageError
+    from verify.check import check, property_names
+    from verify.report import format_verdict
+
+    if args.list_properties:
+        for name, doc in property_names(graph).items():
+            print(f"{name:<26} {doc}")
+        return EXIT_OK
+    try:
+        options = _check_options(args)
+        if args.backend == "spin":
+            from verify.spin import check_spin
+
+            verdict = check_spin(graph, options)
+        else:
+            verdict = check(graph, options)
+    except (_UsageExit, UsageError) as exc:
+        print(f"hexnet check: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    if args.format == "json":
+        sys.stdout.write(json.dumps(verdict.to_json(), indent=2, sort_keys=True) + "\n")
+    else:
+        sys.stdout.write(format_verdict(verdict, args.path))
+    cex = next((p.counterexample for p in verdict.properties if p.counterexample is not None), None)
+    if cex is not None and (args.trace_out or args.trace_plot):
+        if args.trace_out:
+            from verify.counterexample import dumps
+
+            meta = {"spec": os.path.abspath(args.path), "mode": verdict.mode, "max_delay": verdict.max_delay,
+                    "environment": args.environment}
+            with open(args.trace_out, "w", encoding="utf-8") as fh:
+                fh.write(dumps(cex, meta))
+            print(f"hexnet check: counterexample saved to {args.trace_out}", file=sys.stderr)
+        if args.trace_plot:
+            from verify.plot import plot_counterexample
+
+            plot_counterexample(cex, graph, args.trace_plot)
+            print(f"hexnet check: counterexample drawn in {args.trace_plot}", file=sys.stderr)
+    return verdict.exit_code
+
+
+def cmd_replay(args) -> int:
+    import json
+
+    from hexnet.errors import UsageError
+
+    try:
+        with open(args.trace, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except json.JSONDecodeError as exc:
+        print(f"{args.trace}:{exc.lineno}:{exc.colno}: not a counterexample: {exc.msg}", file=sys.stderr)
+        return EXIT_INPUT
+    if not isinstance(data, dict) or "events" not in data:
+        print(f"{args.trace}: not a counterexample (no 'events')", file=sys.stderr)
+        return EXIT_INPUT
+    spec_path = args.spec or data.get("spec")
+    if not spec_path:
+        print(f"{args.trace}: names no spec; give --spec PATH", file=sys.stderr)
+        return EXIT_INPUT
+    graph = _load_for_check(spec_path)
+    if graph is None:
+        return EXIT_INPUT
+    from hexnet.semantics import Mode
+    from verify.counterexample import replay
+    from verify.model import Environment, Model
+
+    env_words = set(str(data.get("environment", "bump,slip")).split(","))
+    env = Environment(bumps="bump" in env_words, slips=bool(env_words & {"slip", "crumble"}),
+                      guarded_slips="unguarded" not in env_words)
+    try:
+        model = Model(graph, Mode(data.get("mode", "async")), environment=env,
+                      max_delay=data.get("max_delay", "spec"))
+        cex, violated = replay(model, data)
+    except (UsageError, ValueError) as exc:
+        print(f"hexnet replay: {args.trace}: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    print(cex.format())
+    if violated:
+        print(f"replayed {len(cex.steps)} events: the last state violates {', '.join(violated)}")
+        return EXIT_FINDINGS
+    if cex.loop_start is not None:
+        print(f"replayed {len(cex.steps)} events: the loop from event {cex.loop_start} repeats without "
+              "recovering the leg")
+        return EXIT_FINDINGS
+    print(f"replayed {len(cex.steps)} events: no invariant is violated at the end")
+    return EXIT_OK
+
+
+def cmd_export(args) -> int:
+    graph = _load_for_check(args.path)
+    if graph is None:
+        return EXIT_INPUT
+    from verify.promela import export_promela
+
+    _emit(export_promela(graph), args.output)
     return EXIT_OK
 
 

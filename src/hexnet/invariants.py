@@ -73,10 +73,12 @@ class _InvariantView(_View):
         return self.sem.active(self.s, node_id) if node_id in self.sem.index else False
 
     def recovering(self, i: int) -> bool:
-        return any(i in m.group for m in self.s.mem if isinstance(m, RaiseMemory))
+        mem = self.s.mem
+        return any(i in mem[k].group for k in self.sem.raisers)  # type: ignore[union-attr]
 
     def recovered_last(self, i: int) -> bool:
-        return any(i in m.previous for m in self.s.mem if isinstance(m, RaiseMemory))
+        mem = self.s.mem
+        return any(i in mem[k].previous for k in self.sem.raisers)  # type: ignore[union-attr]
 
     def stable(self) -> bool:
         support = tuple(k for k, p in enumerate(self.s.phase) if p is Phase.SUPPORT)

@@ -287,6 +287,7 @@ class Semantics:
         self.lowerers = tuple(k for k, kind in enumerate(self.kinds) if kind == "lower_legs")
         self.gait_groups = {g.name: g.groups for g in graph.gaits}
         self._adjacent = tuple(graph.neighbours(leg) for leg in range(self.legs))
+        self._acts_cache: dict[tuple[bool, ...], tuple[bool, ...]] = {}  # pure function of the registers
 
     # -- states ------------------------------------------------------------------------------
     def initial(self, gait: str | None = None, quiescent: bool = False) -> NetState:
@@ -335,6 +336,11 @@ class Semantics:
     def activations(self, state: NetState) -> tuple[bool, ...]:
         """Whether each node (in ``graph.nodes`` order) is active in ``state``: the message rule, per node."""
         regs = state.regs
+        cached = self._acts_cache.get(regs)
+        if cached is not None:
+            return cached
+        if len(self._acts_cache) > 200_000:
+            self._acts_cache.clear()
         out = []
         for ex, inh in self._rule:
             active = False
@@ -348,7 +354,8 @@ class Semantics:
                         active = False
                         break
             out.append(active)
-        return tuple(out)
+        acts = self._acts_cache[regs] = tuple(out)
+        return acts
 
     def active(self, state: NetState, node_id: str) -> bool:
         k = self.index[node_id]
@@ -476,7 +483,8 @@ class Semantics:
             head, chans[e] = chans[e][0], chans[e][1:]
             regs = list(state.regs)
             regs[e] = head
-            return self._settle(replace(state, regs=tuple(regs), chans=tuple(chans)), before=state)
+            return self._settle(NetState(tuple(regs), state.out, tuple(chans), state.phase, state.bump, state.mem,
+                                        state.coalesced), before=state)
         if kind is EventKind.PERCEPT:
             return self._settle(self._percept(state, event))
         if kind is EventKind.ADVANCE:
@@ -515,7 +523,7 @@ class Semantics:
     def _set_mem(self, state: NetState, k: int, m: Memory) -> NetState:
         mem = list(state.mem)
         mem[k] = m
-        return replace(state, mem=tuple(mem))
+        return NetState(state.regs, state.out, state.chans, state.phase, state.bump, tuple(mem), state.coalesced)
 
     def _percept(self, state: NetState, event: Event) -> NetState:
         p = event.percept
@@ -542,7 +550,7 @@ class Semantics:
             bump[leg] = True
         elif p is Percept.UNBUMP:
             bump[leg] = False
-        return replace(state, phase=tuple(phase), bump=tuple(bump))
+        return NetState(state.regs, state.out, state.chans, tuple(phase), tuple(bump), state.mem, state.coalesced)
 
     # -- settling: memories follow activations, senders send what changed --------------------
     def _normalize(self, state: NetState, acts: tuple[bool, ...]) -> NetState:
@@ -576,7 +584,9 @@ class Semantics:
                 changed = True
             elif not acts[k] and low is not None:
                 mem[k], changed = LowerMemory(None), True
-        return replace(state, mem=tuple(mem)) if changed else state
+        if not changed:
+            return state
+        return NetState(state.regs, state.out, state.chans, state.phase, state.bump, tuple(mem), state.coalesced)
 
     def _desired_of(self, state: NetState, acts: tuple[bool, ...], senders: Iterable[int]) -> tuple[bool, ...]:
         """``desired`` recomputed for the out-links of ``senders`` only; the rest keep what was sent.
@@ -618,7 +628,7 @@ class Semantics:
                 coalesced = True
             else:
                 chans[e] = q + (want[e],)
-        return replace(state, out=want, chans=tuple(chans), coalesced=coalesced)
+        return NetState(state.regs, want, tuple(chans), state.phase, state.bump, state.mem, coalesced)
 
     def _settle(self, state: NetState, before: NetState | None = None) -> NetState:
         if self.mode is Mode.ASYNC:
@@ -630,7 +640,8 @@ class Semantics:
             if before is not None and before.phase == state.phase and before.bump == state.bump:
                 # A delivery: only senders whose activation or memory changed can want new values.
                 old_acts = self.activations(before)
-                senders = [k for k in range(len(acts)) if acts[k] != old_acts[k] or normal.mem[k] != before.mem[k]]
+                nm, bm = normal.mem, before.mem
+                senders = [k for k in range(len(acts)) if acts[k] != old_acts[k] or (nm[k] is not bm[k] and nm[k] != bm[k])]
             return self._send(normal, acts, senders)
         for _ in range(1000):
             acts = self.activations(state)

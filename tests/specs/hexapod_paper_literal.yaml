@@ -38,6 +38,12 @@ robot:
 
 messages:
   capacity: 4               # in-flight messages per link (bounded FIFO)
+  # Deliveries interleave in every order, but the world waits for the network to settle:
+  # no foot lifts, lands or slips while a message is in flight. With more (hexnet check
+  # --max-delay 1 explores one world event overtaking a message) the check takes minutes;
+  # with unbounded delay a late free_leg -> contact_leg inhibit lets both be active (README).
+  max_delay: 0
+  response_bound: 1         # after a bump, move_body stops on the next delivery
 
 behaviors:
   # Section 2.1 (Fig. 2): contact foot moves a supporting foot down until contact is

@@ -208,10 +208,16 @@ class _Builder:
         m = self.mapping(node, "messages")
         if m is None:
             return Messages()
-        self.keys(m, ("capacity", "doc"), "messages")
+        self.keys(m, ("capacity", "max_delay", "response_bound", "doc"), "messages")
         self.text(m.items.get("doc"), "messages.doc")
         cap = self.integer(m.items.get("capacity"), "messages.capacity", 1, 64) if "capacity" in m.items else 4
-        return Messages(cap or 4, m.span)
+        delay = None
+        node = m.items.get("max_delay")
+        if node is not None and getattr(node, "value", None) != "unbounded":
+            delay = self.integer(node, "messages.max_delay", 0, 64)
+        bound = (self.integer(m.items.get("response_bound"), "messages.response_bound", 1, 64)
+                 if "response_bound" in m.items else 1)
+        return Messages(cap or 4, delay, bound or 1, m.span)
 
     def robot(self, node, top_span: Span) -> Robot:
         m = self.mapping(node, "robot")

@@ -62,7 +62,9 @@ def dump(spec: Spec) -> str:
         out.append(f"    leg: {{coxa: {_s(g.leg.coxa)}, femur: {_s(g.leg.femur)}, tibia: {_s(g.leg.tibia)}}}")
     if g.leg_stroke is not None:
         out.append(f"    leg_stroke: {_s(g.leg_stroke)}")
-    out.append(f"messages: {{capacity: {spec.messages.capacity}}}")
+    delay = "" if spec.messages.max_delay is None else f", max_delay: {spec.messages.max_delay}"
+    bound = "" if spec.messages.response_bound == 1 else f", response_bound: {spec.messages.response_bound}"
+    out.append(f"messages: {{capacity: {spec.messages.capacity}{delay}{bound}}}")
     out.append("behaviors:")
     for b in spec.behaviors:
         out.append(f"  {b.name}:")

@@ -193,9 +193,17 @@ class Invariant:
 
 @dataclass(frozen=True, slots=True)
 class Messages:
-    """Message delivery settings: the bound of each link's in-flight FIFO."""
+    """Message delivery settings: each link's in-flight FIFO bound, and how late a message may be.
+
+    ``max_delay`` bounds asynchrony: a message in flight is overtaken by at most that many
+    world events (percepts: a foot lifting, clearing, touching down, a slip, a bump, the
+    stroke ending) before it arrives. ``None`` is unbounded: fully asynchronous delivery.
+    """
 
     capacity: int = 4
+    max_delay: int | None = None
+    response_bound: int = 1
+    """After a bump, move_body must be inhibited within this many network steps (deliveries)."""
     span: Span = field(default=Span("<none>"), compare=False)
 
 

@@ -1,0 +1,303 @@
+"""``check``: every property of one network, with verdicts, counterexamples and coverage."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+from hexnet.errors import UsageError
+from hexnet.geometry import envelope_margin
+from hexnet.graph import NetGraph
+from hexnet.semantics import Event, EventKind, Mode, Percept
+from hexnet.spec.model import LinkKind
+from hexnet.vocabulary import FREE_GAIT, Phase
+from verify.counterexample import Counterexample, build
+from verify.liveness import fair_lasso
+from verify.model import Environment, Model
+from verify.search import Budget, Exploration, explore
+
+__all__ = ["Options", "PropertyResult", "Verdict", "check", "property_names", "BUILTIN_PROPERTIES"]
+
+BUILTIN_PROPERTIES = {
+    "no-deadlock": "some event is always possible: the network never gets stuck",
+    "bounded-fifo": "no send ever finds its link's FIFO full (messages.capacity suffices)",
+    "bump-response": "after a bump, move_body is inhibited within messages.response_bound network steps",
+    "every-leg-recovers": "every leg is recovered infinitely often (liveness, under the stated fairness)",
+    "gait-cycles": "each declared gait is a reachable cycle of the network, every group in turn",
+    "gait-switching": "switching from any gait to any other at any time keeps every safety property",
+}
+
+FAIRNESS = ("weak fairness: a delivery, percept or step the network or the world keeps enabled is eventually taken",
+            "the environment bumps or slips a foot only finitely often between two steps of the gait")
+
+
+@dataclass(frozen=True)
+class Options:
+    mode: Mode = Mode.ASYNC
+    properties: tuple[str, ...] = ()  # empty: all
+    budget: Budget = Budget()
+    environment: Environment = Environment()
+    max_delay: int | None | str = "spec"
+
+
+@dataclass(frozen=True)
+class PropertyResult:
+    name: str
+    holds: bool | None  # None: not decided (budget)
+    doc: str
+    counterexample: Counterexample | None = None
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "holds": self.holds, "doc": self.doc,
+                "counterexample": self.counterexample.to_json() if self.counterexample else None}
+
+
+@dataclass
+class Verdict:
+    verdict: str  # "holds" | "violated" | "inconclusive"
+    properties: list[PropertyResult]
+    states: int
+    transitions: int
+    depth: int
+    mode: str
+    max_delay: int | None
+    backend: str
+    assumptions: list[str]
+    stability: dict
+    coverage: dict
+    seconds: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def exit_code(self) -> int:
+        return {"holds": 0, "violated": 1, "inconclusive": 3}[self.verdict]
+
+    def to_json(self) -> dict:
+        return {"verdict": self.verdict, "properties": [p.to_json() for p in self.properties],
+                "states": self.states, "transitions": self.transitions, "depth": self.depth, "mode": self.mode,
+                "max_delay": self.max_delay, "backend": self.backend, "assumptions": self.assumptions,
+                "stability": self.stability, "coverage": self.coverage, **self.extra,
+                "timing": {"seconds": round(self.seconds, 3)}}
+
+
+def property_names(graph: NetGraph) -> dict[str, str]:
+    """Every property ``check`` knows for ``graph``: the invariants (spec's and built-in) and the built-ins."""
+    model_invs = Model(graph).inv.declared
+    out = {i.name: (i.doc or "") for i in model_invs}
+    out.update(BUILTIN_PROPERTIES)
+    return out
+
+
+def _response_links(model: Model) -> dict[int, int]:
+    """Per leg, the link that carries the bump reflex: free_leg[i] inhibits move_body when bump(i)."""
+    out = {}
+    for e in model.relevant_edges:
+        link = model.graph.edge(e)
+        if link.kind is LinkKind.INHIBIT and model.sem.kinds[model.sem.dst[e]] == "move_body" and link.when \
+                and "bump" in link.when:
+            leg = model.graph.node(link.src).leg
+            if leg is not None:
+                out[leg] = e
+    return out
+
+
+def _path(model: Model, ex: Exploration, state: int, extra: int = -1) -> list[Event]:
+    chain = []
+    i = state
+    while ex.parent[i] >= 0:
+        chain.append((ex.parent[i], ex.via[i]))
+        i = ex.parent[i]
+    chain.reverse()
+    events: list[Event] = []
+    s = model.initial()
+    for _, n in chain:
+        ev = model.events(s)[n]
+        events.append(ev)
+        s, _ = model.step(s, ev)
+    if extra >= 0:
+        events.append(model.events(s)[extra])
+    return events
+
+
+def check(graph: NetGraph, options: Options = Options()) -> Verdict:
+    """Check ``graph``'s properties; safety and deadlock in one breadth-first search."""
+    known = property_names(graph)
+    wanted = list(options.properties) or list(known)
+    unknown = [p for p in wanted if p not in known]
+    if unknown:
+        raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
+    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay)
+    liveness = "every-leg-recovers" in wanted
+    ex = explore(model, options.budget, keep_graph=liveness, response_link=_response_links(model))
+    results: list[PropertyResult] = []
+    decided_by_search = [p for p in wanted if p not in ("every-leg-recovers", "gait-cycles", "gait-switching")]
+    for name in decided_by_search:
+        f = ex.findings.get(name)
+        if f is not None:
+            cex = build(model, _path(model, ex, f.state, f.event), name, f.text, f.detail)
+            results.append(PropertyResult(name, False, known[name], cex))
+        else:
+            results.append(PropertyResult(name, True if ex.complete else None, known[name]))
+    extra: dict = {}
+    if liveness:
+        results.append(_liveness(model, ex, known["every-leg-recovers"]))
+    if "gait-cycles" in wanted:
+        res, extra["gaits"] = _gait_cycles(graph, options)
+        results.append(dataclasses.replace(res, doc=known["gait-cycles"]))
+    if "gait-switching" in wanted:
+        results.append(dataclasses.replace(_gait_switching(graph, options), doc=known["gait-switching"]))
+    if any(r.holds is False for r in results):
+        verdict = "violated"
+    elif any(r.holds is None for r in results):
+        verdict = "inconclusive"
+    else:
+        verdict = "holds"
+    assumptions = list(model.environment.assumptions())
+    assumptions.append("messages in flight may be overtaken by " + (
+        "any number of world events (unbounded delay)" if model.max_delay is None else
+        f"at most {model.max_delay} world events" if model.max_delay else
+        "no world event: the network settles between world events, its deliveries in every order"))
+    if liveness:
+        assumptions += list(FAIRNESS)
+    coverage = {"complete": ex.complete, "stopped_by": ex.stopped_by, "frontier": ex.frontier,
+                "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
+                "bytes_per_state": _bytes_per_state(ex)}
+    return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
+                   "native", assumptions, stability(model, ex), coverage, ex.seconds, extra)
+
+
+def _bytes_per_state(ex: Exploration) -> int | None:
+    if not ex.peak_bytes or not ex.states:
+        return None
+    return int(ex.peak_bytes / ex.states)
+
+
+def _liveness(model: Model, ex: Exploration, doc: str) -> PropertyResult:
+    if not ex.complete:
+        return PropertyResult("every-leg-recovers", None, doc)
+    for leg in range(model.sem.legs):
+        lasso = fair_lasso(ex, leg)
+        if lasso is not None:
+            stem, loop = lasso
+            events = _path(model, ex, stem)
+            loop_events = _events_along(model, ex, stem, loop)
+            cex = build(model, events + loop_events, "every-leg-recovers",
+                        f"leg {leg} is recovered infinitely often", f"a fair cycle never recovers leg {leg}",
+                        loop_start=len(events) + 1)
+            return PropertyResult("every-leg-recovers", False, doc, cex)
+    return PropertyResult("every-leg-recovers", True, doc)
+
+
+def _events_along(model: Model, ex: Exploration, start: int, loop: list[int]) -> list[Event]:
+    """Events taking ``start`` through the states of ``loop`` (each a successor of the last)."""
+    s = model.initial()
+    for ev in _path(model, ex, start):
+        s, _ = model.step(s, ev)
+    events = []
+    targets = loop
+    for target in targets:
+        for ev in model.events(s):
+            t, _ = model.step(s, ev)
+            if _index_of(model, ex, t) == target:
+                events.append(ev)
+                s = t
+                break
+    return events
+
+
+def _index_of(model: Model, ex: Exploration, state) -> int:
+    return ex.index_of(model.key(state))  # type: ignore[attr-defined]
+
+
+def _gait_cycles(graph: NetGraph, options: Options) -> tuple[PropertyResult, dict]:
+    """Start in each declared gait: every group must be advanced to, in the gait's order, forever."""
+    report = {}
+    for gait in graph.gaits:
+        model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
+                      max_delay=options.max_delay, gait=gait.name)
+        s = model.initial()
+        order: list[tuple[int, ...]] = [s.net.mem[model.sem.raisers[0]].group] if model.sem.raisers else []
+        # Follow one run, choosing the first possible event each time: a gait is a cycle if the
+        # groups come round in order, each time.
+        seen_cycle = False
+        for _ in range(20_000):
+            events = model.events(s)
+            if not events:
+                break
+            adv = [e for e in events if e.kind is EventKind.ADVANCE]
+            ev = adv[0] if adv else events[0]
+            s, _ = model.step(s, ev)
+            if ev.kind is EventKind.ADVANCE:
+                order.append(ev.group)
+                if len(order) > 2 * len(gait.groups):
+                    seen_cycle = True
+                    break
+        expected = [gait.groups[k % len(gait.groups)] for k in range(len(order))]
+        ok = seen_cycle and order == expected
+        report[gait.name] = {"cycle": ok, "groups": [list(g) for g in order[:len(gait.groups) + 1]]}
+        if not ok:
+            return PropertyResult("gait-cycles", False, ""), report
+    return PropertyResult("gait-cycles", True, ""), report
+
+
+def _gait_switching(graph: NetGraph, options: Options) -> PropertyResult:
+    names = [g.name for g in graph.gaits] + [FREE_GAIT]
+    model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
+                  max_delay=options.max_delay, gaits=names)
+    ex = explore(model, options.budget, stop_on_finding=True)
+    bad = [f for f in ex.findings.values() if f.prop != "bump-response"]
+    if bad:
+        f = bad[0]
+        cex = build(model, _path(model, ex, f.state, f.event), "gait-switching", f"{f.prop}: {f.text}", f.detail)
+        return PropertyResult("gait-switching", False, "", cex)
+    return PropertyResult("gait-switching", True if ex.complete else None, "")
+
+
+def stability(model: Model, ex: Exploration) -> dict:
+    """Minimum CoG margin over reachable support sets, and the largest stride adjacency alone keeps stable."""
+    geo = model.inv.geometry
+    out: dict = {"min_margin_m": None, "min_margin_support": None, "required_margin_m": geo.min_margin}
+    if ex.min_margin is not None:
+        m, state = ex.min_margin
+        support = next(s for s, i in ex.supports.items() if i == state)
+        out["min_margin_m"] = round(m, 6) if math.isfinite(m) else None
+        out["min_margin_support"] = list(support)
+        out["supports_reached"] = len(ex.supports)
+    out["largest_stable_stride_m"] = largest_stable_stride(model)
+    out["stride_m"] = geo.stride
+    return out
+
+
+def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
+    """Every support set the adjacency rule alone allows: the free legs pairwise non-adjacent."""
+    legs = model.sem.legs
+    adj = [set(model.sem._adjacent[i]) for i in range(legs)]
+    out = []
+    for mask in range(1 << legs):
+        free = [i for i in range(legs) if mask >> i & 1]
+        if any(j in adj[i] for i in free for j in free):
+            continue
+        out.append(tuple(i for i in range(legs) if not mask >> i & 1))
+    return out
+
+
+def largest_stable_stride(model: Model, resolution: float = 0.001) -> float | None:
+    """The largest stride for which every support set the adjacency rule allows keeps min_margin."""
+    geo = model.inv.geometry
+    supports = _adjacency_supports(model)
+
+    def ok(stride: float) -> bool:
+        g = dataclasses.replace(geo, stride=stride)
+        return all(envelope_margin(g, s)[0] >= geo.min_margin for s in supports)
+
+    if not ok(0.0):
+        return None
+    lo, hi = 0.0, max(geo.stride * 4, geo.body_length * 2, 0.01)
+    if ok(hi):
+        return round(hi, 3)
+    while hi - lo > resolution:
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return round(lo, 3)

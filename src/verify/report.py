@@ -1,0 +1,36 @@
+"""Text output of a :class:`~verify.check.Verdict`: the verdict table a user reads."""
+
+from __future__ import annotations
+
+from verify.check import Verdict
+
+__all__ = ["format_verdict"]
+
+_MARK = {True: "holds", False: "VIOLATED", None: "not decided"}
+
+
+def format_verdict(v: Verdict, path: str) -> str:
+    width = max(len(p.name) for p in v.properties) if v.properties else 10
+    lines = [f"{path}: {v.verdict}  ({v.mode}, max_delay {'unbounded' if v.max_delay is None else v.max_delay}, "
+             f"{v.backend}; {v.states} states, {v.transitions} transitions, depth {v.depth})"]
+    for p in v.properties:
+        lines.append(f"  {p.name:<{width}}  {_MARK[p.holds]}")
+    st = v.stability
+    if st.get("min_margin_m") is not None:
+        lines.append(f"  stability: minimum CoG margin {st['min_margin_m']:.3f} m with legs "
+                     f"{st['min_margin_support']} supporting (required {st['required_margin_m']:.3f} m)")
+    if st.get("largest_stable_stride_m") is not None:
+        lines.append(f"  stability: the adjacency rule alone keeps the margin for strides up to "
+                     f"{st['largest_stable_stride_m']:.3f} m (this spec: {st['stride_m']:.3f} m)")
+    cov = v.coverage
+    if not cov.get("complete", True):
+        lines.append(f"  inconclusive: stopped by {cov['stopped_by']} after {v.states} states, depth {v.depth}, "
+                     f"{cov['frontier']} states left unexplored; properties marked 'not decided' were not "
+                     "violated in the part explored")
+    lines.append("  assumptions:")
+    lines += [f"    - {a}" for a in v.assumptions]
+    for p in v.properties:
+        if p.counterexample is not None:
+            lines.append("")
+            lines.append(p.counterexample.format())
+    return "\n".join(lines) + "\n"

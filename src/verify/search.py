@@ -1,0 +1,212 @@
+"""Breadth-first exploration of a :class:`~verify.model.Model`, within budgets.
+
+Breadth-first, so the first violation found of each property has a shortest
+path from the initial state. Each stored state costs a 16-byte key, one
+parent index and one event index; the frontier is the only level kept as full
+states. Counterexamples are rebuilt by replaying the parent chain's events.
+"""
+
+from __future__ import annotations
+
+import time
+import tracemalloc
+from array import array
+from dataclasses import dataclass, field
+
+from hexnet.semantics import Event, EventKind, Percept
+from verify.model import Model, ModelState
+
+__all__ = ["Budget", "Finding", "Exploration", "explore"]
+
+
+@dataclass(frozen=True, slots=True)
+class Budget:
+    """Limits of one search; ``None`` is unlimited."""
+
+    max_states: int | None = None
+    max_memory: int | None = None  # bytes of Python heap traced during the search
+    timeout: float | None = None  # seconds
+    max_depth: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Finding:
+    """The first state (shortest path) at which one property instance failed."""
+
+    prop: str
+    text: str
+    state: int  # index of the violating state (or of the state whose transition violated)
+    depth: int
+    detail: str = ""
+    event: int = -1  # for a violating transition: the index of its event in the state's event list
+
+
+@dataclass
+class Exploration:
+    """What a search saw: counts, the first finding per property, and how it ended."""
+
+    states: int = 0
+    transitions: int = 0
+    depth: int = 0
+    frontier: int = 0
+    complete: bool = True
+    stopped_by: str | None = None
+    findings: dict[str, Finding] = field(default_factory=dict)
+    parent: array = field(default_factory=lambda: array("l"))
+    via: array = field(default_factory=lambda: array("l"))
+    edges: list[tuple[int, int, tuple]] | None = None  # (src, dst, event class) when kept
+    enabled_classes: list[frozenset] | None = None
+    min_margin: tuple[float, int] | None = None
+    supports: dict[tuple[int, ...], int] = field(default_factory=dict)
+    index: dict[bytes, int] | None = None  # state key -> index, when the graph is kept
+    bump_response: int = 0
+    peak_bytes: int = 0
+    seconds: float = 0.0
+
+
+def _index_of(self: Exploration, key: bytes) -> int:
+    assert self.index is not None
+    return self.index[key]
+
+
+Exploration.index_of = _index_of  # type: ignore[attr-defined]
+
+
+def event_class(ev: Event) -> tuple:
+    """A hashable identity of an event, the unit of fairness."""
+    return (ev.kind.value, ev.edge, ev.percept.value if ev.percept else "", ev.leg, ev.node or "", ev.group,
+            ev.gait or "")
+
+
+def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False,
+            response_link: dict[int, int] | None = None, stop_on_finding: bool = False) -> Exploration:
+    """Explore every reachable state, checking safety, deadlock and FIFO bounds on the way."""
+    out = Exploration()
+    inv = model.inv
+    t0 = time.perf_counter()
+    tracing = budget.max_memory is not None
+    if tracing:
+        tracemalloc.start()
+    s0 = model.initial()
+    index: dict[bytes, int] = {model.key(s0): 0}
+    out.parent.append(-1)
+    out.via.append(-1)
+    if keep_graph:
+        out.edges, out.enabled_classes = [], []
+    frontier: list[tuple[int, ModelState]] = [(0, s0)]
+    _observe(model, out, 0, s0, 0)
+    depth = 0
+    check_every = 256
+    counter = 0
+    try:
+        while frontier:
+            if budget.max_depth is not None and depth >= budget.max_depth:
+                out.complete, out.stopped_by = False, "depth"
+                break
+            nxt: list[tuple[int, ModelState]] = []
+            for pos, (i, s) in enumerate(frontier):
+                counter += 1
+                if counter % check_every == 0:
+                    reason = _over_budget(budget, out, t0, len(index))
+                    if reason:
+                        out.complete, out.stopped_by = False, reason
+                        out.frontier = len(frontier) - pos + len(nxt)
+                        raise _Stop
+                events = model.events(s)
+                if keep_graph:
+                    out.enabled_classes.append(frozenset(event_class(ev) for ev in events))  # type: ignore[union-attr]
+                if not events and "no-deadlock" not in out.findings:
+                    out.findings["no-deadlock"] = Finding("no-deadlock", "some event is always possible", i, depth,
+                                                          "no event is possible: the network and the robot are stuck")
+                for n, ev in enumerate(events):
+                    t, overflow = model.step(s, ev)
+                    out.transitions += 1
+                    if overflow and "bounded-fifo" not in out.findings:
+                        e = overflow[0]
+                        link = model.graph.edge(e)
+                        out.findings["bounded-fifo"] = Finding(
+                            "bounded-fifo", f"{link.src} -> {link.dst} never holds more than "
+                            f"{model.sem.capacity} messages", i, depth, "a send found the link's FIFO full", n)
+                    if response_link and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
+                        _bump_response(model, out, response_link, i, depth, n, ev, t)
+                    k = model.key(t)
+                    j = index.get(k)
+                    if j is None:
+                        j = len(index)
+                        index[k] = j
+                        out.parent.append(i)
+                        out.via.append(n)
+                        nxt.append((j, t))
+                        _observe(model, out, j, t, depth + 1)
+                    if keep_graph:
+                        out.edges.append((i, j, event_class(ev)))  # type: ignore[union-attr]
+                if stop_on_finding and out.findings:
+                    raise _Stop
+            frontier = nxt
+            if frontier:
+                depth += 1
+        out.frontier = 0 if out.complete else out.frontier
+    except _Stop:
+        pass
+    except MemoryError:
+        out.complete, out.stopped_by = False, "memory"
+    out.states = len(index)
+    if keep_graph:
+        out.index = index
+    out.depth = depth
+    out.seconds = time.perf_counter() - t0
+    if tracing:
+        out.peak_bytes = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+    return out
+
+
+class _Stop(Exception):
+    pass
+
+
+def _over_budget(budget: Budget, out: Exploration, t0: float, states: int) -> str | None:
+    if budget.max_states is not None and states >= budget.max_states:
+        return "max-states"
+    if budget.timeout is not None and time.perf_counter() - t0 >= budget.timeout:
+        return "timeout"
+    if budget.max_memory is not None and tracemalloc.get_traced_memory()[0] >= budget.max_memory:
+        return "max-memory"
+    return None
+
+
+def _observe(model: Model, out: Exploration, i: int, s: ModelState, depth: int) -> None:
+    for v in model.inv.violations(s.net):
+        key = v.name
+        if key not in out.findings:
+            out.findings[key] = Finding(v.name, v.text, i, depth)
+    from hexnet.vocabulary import Phase
+
+    support = tuple(k for k, p in enumerate(s.net.phase) if p is Phase.SUPPORT)
+    if support not in out.supports:
+        out.supports[support] = i
+        m = model.inv.margin(support)
+        if out.min_margin is None or m < out.min_margin[0]:
+            out.min_margin = (m, i)
+
+
+def _bump_response(model: Model, out: Exploration, links: dict[int, int], i: int, depth: int, n: int,
+                   ev: Event, t: ModelState) -> None:
+    """After a bump, the reflex inhibit must be on its way: k = deliveries on the causal path."""
+    e = links.get(ev.leg)
+    if e is None:
+        return
+    net = t.net
+    mover = model.sem.dst[e]
+    if not model.sem.activations(net)[mover]:
+        return  # move_body is already stopped
+    queued = len(net.chans[e])
+    k = queued if (net.chans[e] and net.chans[e][-1]) else 10**6
+    out.bump_response = max(out.bump_response, k if k < 10**6 else 0)
+    bound = model.response_bound
+    if (k > bound) and "bump-response" not in out.findings:
+        what = (f"the reflex inhibit is not sent" if k >= 10**6 else
+                f"the reflex inhibit waits behind {queued - 1} messages")
+        out.findings["bump-response"] = Finding(
+            "bump-response", f"after a bump on leg {ev.leg}, move_body is inhibited within {bound} network steps",
+            i, depth, what, n)
