@@ -5,12 +5,13 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test bench lint-specs clean help
+.PHONY: demo test bench soak lint-specs clean help
 
 help:
-	@echo "make demo   - create .venv, install, lint and draw spec/hexapod.yaml into $(OUT)/"
+	@echo "make demo   - create .venv, install, lint, check, draw and walk spec/hexapod.yaml into $(OUT)/"
 	@echo "make test   - create .venv, install, run the whole test suite"
 	@echo "make bench  - run the benchmarks under bench/ (JSON on stdout)"
+	@echo "make soak   - long campaigns: 500 random networks against the reference explorer, max_delay 1"
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -23,13 +24,22 @@ $(STAMP): pyproject.toml | $(BIN)/python
 demo: $(STAMP)
 	@mkdir -p $(OUT)
 	$(BIN)/hexnet lint spec/hexapod.yaml spec/dante2.yaml && echo "demo: lint found nothing to report in spec/hexapod.yaml and spec/dante2.yaml"
+	$(BIN)/hexnet check spec/hexapod.yaml --format json > $(OUT)/check-hexapod.json || true
+	$(BIN)/hexnet check spec/hexapod.yaml
+	$(BIN)/hexnet check spec/dante2.yaml --property adjacent-never-both-free --property free-contact-exclusive \
+	    --property cog-in-support --property no-leg-recovered-twice --property no-deadlock --property bump-response
+	@echo "demo: a seeded bug (tests/specs/mutants/no_support.yaml) and its counterexample:"
+	$(BIN)/hexnet check tests/specs/mutants/no_support.yaml --property adjacent-never-both-free \
+	    --trace-out $(OUT)/cex.json --trace-plot $(OUT)/cex.png; test $$? -eq 1
 	$(BIN)/hexnet graph spec/hexapod.yaml -o $(OUT)/hexapod.svg
 	$(BIN)/hexnet graph spec/hexapod.yaml -o $(OUT)/hexapod.png
 	$(BIN)/hexnet graph spec/hexapod.yaml -o $(OUT)/hexapod.mmd
 	$(BIN)/hexnet graph spec/dante2.yaml -o $(OUT)/dante2.svg
 	$(BIN)/hexnet terrain --preset rough --seed 7 --size 14x3 --out $(OUT)/terrain
 	$(BIN)/hexnet run spec/hexapod.yaml --terrain rough --seed 7 --gait wave --minutes 15 --out $(OUT)/walk
-	@echo "demo: diagrams in $(OUT)/ (hexapod.svg, hexapod.png, hexapod.mmd, dante2.svg);"
+	@echo "demo: verdicts above (JSON in $(OUT)/check-hexapod.json), the mutant's counterexample in $(OUT)/cex.json"
+	@echo "      and $(OUT)/cex.png (replay it: $(BIN)/hexnet replay $(OUT)/cex.json);"
+	@echo "      diagrams in $(OUT)/ (hexapod.svg, hexapod.png, hexapod.mmd, dante2.svg);"
 	@echo "      a 15-minute blind wave walk over rough terrain in $(OUT)/walk/ (metrics.json, trace.jsonl,"
 	@echo "      leg_heights.png, basogram.png, footfalls.png); the terrain alone in $(OUT)/terrain/"
 
@@ -40,6 +50,14 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/lint.py
 	$(BIN)/python bench/run.py
+	$(BIN)/python bench/check.py
+
+soak: $(STAMP)
+	HEXNET_SOAK=1 $(BIN)/python -m pytest -q -p no:cacheprovider tests/property/test_verify_reference.py \
+	    tests/integration/test_check_mutants.py \
+	    --hypothesis-show-statistics
+	$(BIN)/hexnet check spec/hexapod.yaml --max-delay 1 --property adjacent-never-both-free \
+	    --property free-contact-exclusive --property no-deadlock
 
 clean:
 	rm -rf $(VENV) $(OUT) build src/*.egg-info

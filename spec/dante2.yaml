@@ -46,10 +46,8 @@ robot:
       - [1.3, -1.2]   # 6 outer front right
       - [-1.3, -1.2]  # 7 outer rear right
 
-messages:
-  capacity: 4
-  max_delay: 0              # the world waits for the network to settle (see spec/hexapod.yaml)
-  response_bound: 1
+messages: {capacity: 4, max_delay: 0, response_bound: 1}  # see spec/hexapod.yaml
+
 
 behaviors:
   # Section 2.1: contact foot moves a supporting foot down until contact is restored.

@@ -21,7 +21,7 @@ from verify.search import Budget, Exploration, explore
 __all__ = ["Options", "PropertyResult", "Verdict", "check", "property_names", "BUILTIN_PROPERTIES"]
 
 BUILTIN_PROPERTIES = {
-    "no-deadlock": "some event is always possible: the network never gets stuck",
+    "no-deadlock": "some step of the network or the robot (not only a bump or slip) is always possible",
     "bounded-fifo": "no send ever finds its link's FIFO full (messages.capacity suffices)",
     "bump-response": "after a bump, move_body is inhibited within messages.response_bound network steps",
     "every-leg-recovers": "every leg is recovered infinitely often (liveness, under the stated fairness)",
@@ -40,6 +40,7 @@ class Options:
     budget: Budget = Budget()
     environment: Environment = Environment()
     max_delay: int | None | str = "spec"
+    first_violation: bool = False  # stop the search at the first violation found (still a shortest one)
 
 
 @dataclass(frozen=True)
@@ -90,19 +91,6 @@ def property_names(graph: NetGraph) -> dict[str, str]:
     return out
 
 
-def _response_links(model: Model) -> dict[int, int]:
-    """Per leg, the link that carries the bump reflex: free_leg[i] inhibits move_body when bump(i)."""
-    out = {}
-    for e in model.relevant_edges:
-        link = model.graph.edge(e)
-        if link.kind is LinkKind.INHIBIT and model.sem.kinds[model.sem.dst[e]] == "move_body" and link.when \
-                and "bump" in link.when:
-            leg = model.graph.node(link.src).leg
-            if leg is not None:
-                out[leg] = e
-    return out
-
-
 def _path(model: Model, ex: Exploration, state: int, extra: int = -1) -> list[Event]:
     chain = []
     i = state
@@ -130,7 +118,9 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
         raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay)
     liveness = "every-leg-recovers" in wanted
-    ex = explore(model, options.budget, keep_graph=liveness, response_link=_response_links(model))
+    movers = model.sem.movers if "bump-response" in wanted else ()
+    ex = explore(model, options.budget, keep_graph=liveness, response_movers=movers,
+                 stop_on_finding=options.first_violation)
     results: list[PropertyResult] = []
     decided_by_search = [p for p in wanted if p not in ("every-leg-recovers", "gait-cycles", "gait-switching")]
     for name in decided_by_search:
@@ -182,6 +172,10 @@ def _liveness(model: Model, ex: Exploration, doc: str) -> PropertyResult:
         if lasso is not None:
             stem, loop = lasso
             events = _path(model, ex, stem)
+            if not loop:
+                cex = build(model, events, "every-leg-recovers", f"leg {leg} is recovered infinitely often",
+                            "the network is stuck here: nothing but a bump or a slip can happen")
+                return PropertyResult("every-leg-recovers", False, doc, cex)
             loop_events = _events_along(model, ex, stem, loop)
             cex = build(model, events + loop_events, "every-leg-recovers",
                         f"leg {leg} is recovered infinitely often", f"a fair cycle never recovers leg {leg}",

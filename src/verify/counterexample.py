@@ -155,7 +155,9 @@ def replay(model: Model, data: dict) -> tuple[Counterexample, list[str]]:
     cex = build(model, events, str(data.get("property", "?")), str(data.get("text", "")),
                 str(data.get("detail", "")), data.get("loop_start"))
     found = {v.name for v in model.inv.violations(s.net)}
-    if not model.events(s):
+    from verify.search import _environmental
+
+    if all(_environmental(ev) for ev in model.events(s)):
         found.add("no-deadlock")
     if overflow:
         found.add("bounded-fifo")

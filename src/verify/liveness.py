@@ -35,6 +35,9 @@ def _recovers(cls: tuple, leg: int) -> bool:
 def fair_lasso(ex: Exploration, leg: int) -> tuple[int, list[int]] | None:
     """A fair cycle that never recovers ``leg``: (a state on it, the states of one loop back to it)."""
     assert ex.edges is not None and ex.enabled_classes is not None
+    for u, classes in enumerate(ex.enabled_classes):
+        if all(_is_env(c) for c in classes):
+            return u, []  # stuck: only the environment can move, the leg is never recovered again
     for with_env in (False, True):
         g = nx.DiGraph()
         labels: dict[tuple[int, int], set] = {}

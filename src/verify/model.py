@@ -217,8 +217,9 @@ class Model:
         new = self.sem.step(net, event)
         overflow = []
         if new.coalesced:
+            popped = event.edge if event.kind is EventKind.DELIVER else -1
             for e in self._tracked:
-                if len(net.chans[e]) >= self.sem.capacity and new.out[e] != net.out[e]:
+                if len(net.chans[e]) - (e == popped) >= self.sem.capacity and new.out[e] != net.out[e]:
                     overflow.append(e)
             new = replace(new, coalesced=False)
         ages = self._age(state, new, event) if self._aging else ()

@@ -79,7 +79,7 @@ def event_class(ev: Event) -> tuple:
 
 
 def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False,
-            response_link: dict[int, int] | None = None, stop_on_finding: bool = False) -> Exploration:
+            response_movers: tuple[int, ...] = (), stop_on_finding: bool = False) -> Exploration:
     """Explore every reachable state, checking safety, deadlock and FIFO bounds on the way."""
     out = Exploration()
     inv = model.inv
@@ -97,6 +97,7 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
     _observe(model, out, 0, s0, 0)
     depth = 0
     check_every = 256
+    cap = budget.max_states
     counter = 0
     try:
         while frontier:
@@ -115,9 +116,10 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
                 events = model.events(s)
                 if keep_graph:
                     out.enabled_classes.append(frozenset(event_class(ev) for ev in events))  # type: ignore[union-attr]
-                if not events and "no-deadlock" not in out.findings:
-                    out.findings["no-deadlock"] = Finding("no-deadlock", "some event is always possible", i, depth,
-                                                          "no event is possible: the network and the robot are stuck")
+                if "no-deadlock" not in out.findings and not any(not _environmental(ev) for ev in events):
+                    out.findings["no-deadlock"] = Finding(
+                        "no-deadlock", "some step of the network or the robot is always possible", i, depth,
+                        "nothing can happen but a bump or a slip: the network and the robot are stuck")
                 for n, ev in enumerate(events):
                     t, overflow = model.step(s, ev)
                     out.transitions += 1
@@ -127,8 +129,8 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
                         out.findings["bounded-fifo"] = Finding(
                             "bounded-fifo", f"{link.src} -> {link.dst} never holds more than "
                             f"{model.sem.capacity} messages", i, depth, "a send found the link's FIFO full", n)
-                    if response_link and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
-                        _bump_response(model, out, response_link, i, depth, n, ev, t)
+                    if response_movers and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
+                        _bump_response(model, out, response_movers, i, depth, n, ev, t)
                     k = model.key(t)
                     j = index.get(k)
                     if j is None:
@@ -138,6 +140,10 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
                         out.via.append(n)
                         nxt.append((j, t))
                         _observe(model, out, j, t, depth + 1)
+                        if cap is not None and j + 1 >= cap:
+                            out.complete, out.stopped_by = False, "max-states"
+                            out.frontier = len(frontier) - pos + len(nxt)
+                            raise _Stop
                     if keep_graph:
                         out.edges.append((i, j, event_class(ev)))  # type: ignore[union-attr]
                 if stop_on_finding and out.findings:
@@ -159,6 +165,10 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
         out.peak_bytes = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
     return out
+
+
+def _environmental(ev: Event) -> bool:
+    return ev.kind is EventKind.PERCEPT and ev.percept in (Percept.BUMP, Percept.SLIP, Percept.CRUMBLE)
 
 
 class _Stop(Exception):
@@ -190,23 +200,30 @@ def _observe(model: Model, out: Exploration, i: int, s: ModelState, depth: int) 
             out.min_margin = (m, i)
 
 
-def _bump_response(model: Model, out: Exploration, links: dict[int, int], i: int, depth: int, n: int,
+def _bump_response(model: Model, out: Exploration, movers: tuple[int, ...], i: int, depth: int, n: int,
                    ev: Event, t: ModelState) -> None:
-    """After a bump, the reflex inhibit must be on its way: k = deliveries on the causal path."""
-    e = links.get(ev.leg)
-    if e is None:
+    """After a bump while the body moves, some schedule of at most k deliveries must stop move_body.
+
+    k is the spec's ``messages.response_bound``; the deliveries are the network's own steps on
+    the causal path from the bump (whatever else may interleave is not needed for it).
+    """
+    sem = model.sem
+    if not any(sem.activations(t.net)[k] for k in movers):
         return
-    net = t.net
-    mover = model.sem.dst[e]
-    if not model.sem.activations(net)[mover]:
-        return  # move_body is already stopped
-    queued = len(net.chans[e])
-    k = queued if (net.chans[e] and net.chans[e][-1]) else 10**6
-    out.bump_response = max(out.bump_response, k if k < 10**6 else 0)
     bound = model.response_bound
-    if (k > bound) and "bump-response" not in out.findings:
-        what = (f"the reflex inhibit is not sent" if k >= 10**6 else
-                f"the reflex inhibit waits behind {queued - 1} messages")
+    level = [t]
+    for steps in range(1, bound + 1):
+        nxt = []
+        for s in level:
+            for e in model.relevant_edges:
+                if s.net.chans[e]:
+                    u, _ = model.step(s, Event.deliver(e))
+                    if not any(sem.activations(u.net)[k] for k in movers):
+                        out.bump_response = max(out.bump_response, steps)
+                        return
+                    nxt.append(u)
+        level = nxt
+    if "bump-response" not in out.findings:
         out.findings["bump-response"] = Finding(
             "bump-response", f"after a bump on leg {ev.leg}, move_body is inhibited within {bound} network steps",
-            i, depth, what, n)
+            i, depth, f"no schedule of {bound} deliveries stops move_body", n)

@@ -33,14 +33,8 @@ robot:
     min_margin: 0.025 m     # least CoG distance inside the support polygon
     leg: {coxa: 0.06 m, femur: 0.22 m, tibia: 0.28 m}
 
-messages:
-  capacity: 4               # in-flight messages per link (bounded FIFO)
-  # Deliveries interleave in every order, but the world waits for the network to settle:
-  # no foot lifts, lands or slips while a message is in flight. With more (hexnet check
-  # --max-delay 1 explores one world event overtaking a message) the check takes minutes;
-  # with unbounded delay a late free_leg -> contact_leg inhibit lets both be active (README).
-  max_delay: 0
-  response_bound: 1         # after a bump, move_body stops on the next delivery
+messages: {capacity: 4, max_delay: 0, response_bound: 1}
+# FIFO bound per link; no foot moves while a message is in flight (README, Verification).
 
 behaviors:
   # Section 2.1 (Fig. 2): contact foot moves a supporting foot down until contact is

@@ -1,0 +1,610 @@
+"""Export a network's checked transition system as a Promela model for SPIN.
+
+The model is an independent translation of what :class:`verify.model.Model`
+explores (async delivery, the same slicing, environment assumptions and
+``max_delay``), written from the compiled :class:`~hexnet.graph.NetGraph`, so
+SPIN's verdicts can cross-check the native checker's.
+
+Covered: async mode with ``max_delay`` 0 (world events only while no relevant
+message is in flight) or unbounded; bumps and (guarded or unguarded) slips;
+the spec's gait or the free gait, without gait switching; the safety
+properties: every compiled invariant instance, ``bounded-fifo`` (an assertion)
+and ``no-deadlock`` (SPIN's invalid end states). Not covered, and refused with
+a :class:`~hexnet.errors.UsageError` when asked for: sync mode, ``max_delay``
+above 0, ``bump-response``, ``every-leg-recovers``, ``gait-cycles`` and
+``gait-switching``.
+
+Shape: one ``init`` process; a ``d_step`` initialises and settles the network
+and delivers its first messages in link order (the native quiescent start);
+then a ``do`` loop offers one ``d_step`` per event, whose guard is the event's
+enabling condition, followed by ``settle()`` and ``check()``. The loop blocks
+only when no event is possible, so a deadlock is an invalid end state.
+Geometry enters as ``stable_tab``: per support bitmask, whether the CoG margin
+meets ``geometry.min_margin``. Each event prints ``HX <event>`` and each
+overflow ``HX overflow <link>``, so ``spin -DREPLAY -t`` (which replays a whole
+trail, assertions disabled) maps back to :class:`~hexnet.semantics.Event` s
+(:func:`parse_trail`); assertion ``n`` names itself in pan's report as ``hx[n]``. Each property's assertions fire
+at most once per search (``hidden`` report flags), so ``pan -c0 -e`` leaves
+one trail per violated property.
+"""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass, field
+
+from hexnet.errors import UsageError
+from hexnet.expr import ExprError, eval_static, parse_expr
+from hexnet.graph import NetGraph
+from hexnet.semantics import Event, Mode, Percept
+from hexnet.spec.model import LinkKind
+from hexnet.vocabulary import FREE_GAIT, Phase
+from verify.model import Model
+
+__all__ = ["export_promela", "PromelaModel", "translate", "parse_trail", "COVERED_BUILTINS", "UNCOVERED"]
+
+COVERED_BUILTINS = ("no-deadlock", "bounded-fifo")
+UNCOVERED = ("bump-response", "every-leg-recovers", "gait-cycles", "gait-switching")
+
+_SUPPORT, _LIFTING, _FREE, _LOWERING = (int(p) for p in (Phase.SUPPORT, Phase.LIFTING, Phase.FREE, Phase.LOWERING))
+_RAISE, _MOVE, _LOWER = 0, 1, 2
+
+
+@dataclass
+class PromelaModel:
+    """The Promela text and what is needed to map SPIN's output back."""
+
+    text: str
+    model: Model
+    asserts: list[tuple[str, str, str]]  # per assertion number: (property, instance text, detail)
+    properties: list[str]  # the properties this model decides, in order
+    groups: dict[int, tuple[int, ...]] = field(default_factory=dict)  # leg mask -> group tuple
+    tracked: tuple[int, ...] = ()  # local FIFO index -> graph edge index
+
+
+def export_promela(graph: NetGraph, options=None) -> str:
+    """The Promela model of ``graph`` under ``options`` (a :class:`verify.check.Options`)."""
+    return translate(graph, options).text
+
+
+def _options(options):
+    if options is None:
+        from verify.check import Options
+
+        options = Options()
+    return options
+
+
+def translate(graph: NetGraph, options=None) -> PromelaModel:
+    """Translate ``graph`` under ``options``; raises :class:`UsageError` for what is not covered."""
+    options = _options(options)
+    if options.mode is not Mode.ASYNC:
+        raise UsageError("the Promela export covers async mode only (sync mode: use the native backend)")
+    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay)
+    if model.max_delay not in (0, None):
+        raise UsageError("the Promela export covers async mode with max_delay 0 or unbounded; "
+                         f"max_delay {model.max_delay} needs the native backend")
+    return _Writer(model, tuple(options.properties)).write()
+
+
+class _Writer:
+    def __init__(self, model: Model, wanted: tuple[str, ...]):
+        self.m = model
+        self.sem = sem = model.sem
+        self.g = model.graph
+        self.L = sem.legs
+        inv_names = [i.name for i in model.inv.declared]
+        known = inv_names + list(COVERED_BUILTINS)
+        bad = [p for p in wanted if p in UNCOVERED]
+        if bad:
+            raise UsageError(f"the Promela export does not cover {bad[0]!r} (liveness, bump-response and gait "
+                             "properties need the native backend); it covers the invariants, bounded-fifo and "
+                             "no-deadlock")
+        unknown = [p for p in wanted if p not in known]
+        if unknown:
+            raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known + list(UNCOVERED)))}")
+        self.props = [p for p in known if not wanted or p in wanted]
+        self.tracked = model._tracked
+        self.local = {e: t for t, e in enumerate(self.tracked)}
+        self.cap = sem.capacity
+        self.raisers = sem.raisers
+        self.movers = sem.movers
+        self.lowerers = sem.lowerers
+        self.mask_t = "byte" if self.L <= 8 else "short" if self.L <= 15 else "int"
+        if self.L > 30:
+            raise UsageError("the Promela export covers robots with at most 30 legs")
+        self.groups: dict[int, tuple[int, ...]] = {}
+        for g in model._groups:
+            mask = _mask(g)
+            if mask in self.groups and self.groups[mask] != tuple(g):
+                raise UsageError(f"gait groups {list(self.groups[mask])} and {list(g)} hold the same legs in a "
+                                 "different order; the Promela export keys groups by their legs")
+            self.groups[mask] = tuple(g)
+        self._check_slicing()
+
+    def _check_slicing(self) -> None:
+        # The activation formulas below read relevant registers only: every sliced link into a relevant
+        # node must be an exhibit of an operator-exhibited node, whose operator exhibit dominates it.
+        sem, m = self.sem, self.m
+        for e in m.sliced_edges:
+            d = sem.dst[e]
+            if d in m.relevant_nodes and (self.g.edge(e).kind is not LinkKind.EXHIBIT or not any(
+                    sem.operator_edge[x] for x in sem.exhibits_in[d])):
+                raise UsageError(f"link #{e} is sliced but observed: the Promela export cannot encode this slicing")
+
+    # -- expressions ---------------------------------------------------------------------------
+    def reg(self, e: int) -> str:
+        return "1" if self.sem.operator_edge[e] else f"reg[{self.local[e]}]"
+
+    def act(self, k: int) -> str:
+        return f"ACT_{k}"
+
+    def act_def(self, k: int) -> str:
+        sem = self.sem
+        rel = self.m._relevant_set
+        ex = [self.reg(e) for e in sem.exhibits_in[k] if e in rel]
+        inh = [self.reg(e) for e in sem.inhibits_in[k] if e in rel]
+        if not ex:
+            return "0"
+        body = "(" + " || ".join(ex) + ")"
+        if inh:
+            body += " && !(" + " || ".join(inh) + ")"
+        return f"({body})"
+
+    def up(self, leg: int) -> str:
+        ks = self.sem.up[leg]
+        return "(" + " || ".join(self.act(k) for k in ks) + ")" if ks else "0"
+
+    def down(self, leg: int) -> str:
+        ks = self.sem.down[leg]
+        return "(" + " || ".join(self.act(k) for k in ks) + ")" if ks else "0"
+
+    def all_in(self, mask_var: str, phase: int) -> str:
+        return "(" + " && ".join(f"((({mask_var} >> {i}) & 1) == 0 || phase[{i}] == {phase})"
+                                 for i in range(self.L)) + ")"
+
+    def all_phase(self, legs, phase: int) -> str:
+        legs = list(legs)
+        return "(" + " && ".join(f"phase[{i}] == {phase}" for i in legs) + ")" if legs else "1"
+
+    def selected_any(self, leg: int, what: str = "rl_grp") -> str:
+        if not self.raisers:
+            return "0"
+        return "(" + " || ".join(f"((({what}[{r}] >> {leg}) & 1) == 1)" for r in range(len(self.raisers))) + ")"
+
+    def expr(self, text: str, node: int | None) -> str:
+        """``text`` (a substituted ``when`` or invariant) as a Promela 0/1 expression."""
+        try:
+            tree = parse_expr(text)
+        except ExprError as exc:
+            raise UsageError(f"cannot translate {text!r}: {exc.message}") from None
+        return f"(({self._x(tree.body, node, text)}) -> 1 : 0)"
+
+    def _x(self, n: ast.AST, node: int | None, text: str) -> str:
+        x = lambda c: self._x(c, node, text)  # noqa: E731
+        if isinstance(n, ast.BoolOp):
+            op = " && " if isinstance(n.op, ast.And) else " || "
+            return "(" + op.join(x(v) for v in n.values) + ")"
+        if isinstance(n, ast.UnaryOp):
+            if isinstance(n.op, ast.Not):
+                return f"!({x(n.operand)})"
+            if isinstance(n.op, ast.USub):
+                return f"(-({x(n.operand)}))"
+            return x(n.operand)
+        if isinstance(n, ast.Constant):
+            if isinstance(n.value, bool):
+                return "1" if n.value else "0"
+            if isinstance(n.value, int):
+                return str(n.value)
+        if isinstance(n, ast.IfExp):
+            return f"(({x(n.test)}) -> ({x(n.body)}) : ({x(n.orelse)}))"
+        if isinstance(n, ast.BinOp):
+            ops = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Mod: "%", ast.FloorDiv: "/"}
+            op = ops.get(type(n.op))
+            if op:
+                return f"({x(n.left)} {op} {x(n.right)})"
+        if isinstance(n, ast.Compare):
+            parts, left = [], n.left
+            for op, right in zip(n.ops, n.comparators):
+                if isinstance(op, (ast.In, ast.NotIn)):
+                    if not isinstance(right, (ast.Tuple, ast.List)):
+                        break
+                    alts = " || ".join(f"({x(left)} == {x(v)})" for v in right.elts) or "0"
+                    parts.append(f"({alts})" if isinstance(op, ast.In) else f"!({alts})")
+                else:
+                    sym = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">",
+                           ast.GtE: ">="}[type(op)]
+                    parts.append(f"({x(left)} {sym} {x(right)})")
+                left = right
+            else:
+                return "(" + " && ".join(parts) + ")"
+        if isinstance(n, ast.Name):
+            return self._term(n.id, None, node, text)
+        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and len(n.args) == 1:
+            arg = n.args[0]
+            if n.func.id == "active":
+                if not (isinstance(arg, ast.Constant) and isinstance(arg.value, str)):
+                    raise UsageError(f"cannot translate {text!r}: active() takes a behavior reference")
+                return self._term("active", arg.value, node, text)
+            try:
+                i = eval_static(arg, {})
+            except Exception:  # noqa: BLE001 - any failure means the argument is not a constant
+                i = None
+            if not isinstance(i, int) or isinstance(i, bool) or not 0 <= i < self.L:
+                raise UsageError(f"cannot translate {text!r}: {n.func.id}() needs a constant leg index")
+            return self._term(n.func.id, i, node, text)
+        raise UsageError(f"cannot translate {text!r} to Promela: '{ast.unparse(n)}' is not supported")
+
+    def _term(self, name: str, arg, node: int | None, text: str) -> str:
+        sem = self.sem
+        if name == "free":
+            return f"(phase[{arg}] != {_SUPPORT})"
+        if name == "contact":
+            return f"(phase[{arg}] == {_SUPPORT})"
+        if name == "bump":
+            return f"(bump[{arg}] == 1)"
+        kind = sem.kinds[node] if node is not None else None
+        if node is None:
+            if name == "active":
+                if arg not in sem.index:
+                    return "0"
+                k = sem.index[arg]
+                if k not in self.m.relevant_nodes:
+                    raise UsageError(f"cannot translate {text!r}: {arg} is sliced away")
+                return self.act(k)
+            if name == "recovering":
+                return self.selected_any(arg)
+            if name == "recovered_last":
+                return self.selected_any(arg, "rl_prev")
+            if name == "stable":
+                return "(stable_tab[SUPMASK] == 1)"
+        elif kind == "raise_legs":
+            r = self.raisers.index(node)
+            if name == "selected":
+                return f"(((rl_grp[{r}] >> {arg}) & 1) == 1)"
+            if name == "raised":
+                return f"(rl_grp[{r}] != 0 && {self.all_in(f'rl_grp[{r}]', _FREE)})"
+            if name == "moving":
+                return f"(rl_stage[{r}] == {_MOVE})"
+            if name == "placing":
+                return f"(rl_stage[{r}] == {_LOWER})"
+        elif kind == "move_body" and name == "moved":
+            return f"(mb_moved[{self.movers.index(node)}] == 1)"
+        elif kind == "lower_legs":
+            lo = self.lowerers.index(node)
+            if name == "lowering":
+                return f"(ll_has[{lo}] == 1 && ((ll_low[{lo}] >> {arg}) & 1) == 1)"
+            if name == "lowered":
+                return f"(ll_has[{lo}] == 1 && {self.all_in(f'll_low[{lo}]', _SUPPORT)})"
+        where = f"a {kind} link" if node is not None else "an invariant"
+        raise UsageError(f"cannot translate {text!r}: the term {name!r} is not available in {where}")
+
+    # -- the model -----------------------------------------------------------------------------
+    def write(self) -> PromelaModel:
+        m, sem, g = self.m, self.sem, self.g
+        out: list[str] = []
+        w = out.append
+        env = m.environment
+        spec = g.spec
+        w("/* Promela model of the hexnet behavior network " + _c(spec.name) + " (" + _c(str(spec.path)) + ")")
+        w(" * generated by hexnet's verify.promela: the transition system of the native checker, translated.")
+        w(f" * mode async; messages.capacity {self.cap}; max_delay "
+          + ("0: world events only while no relevant message is in flight" if m.max_delay == 0
+             else "unbounded: world events at any time"))
+        start_gait = self._gait()
+        w(f" * raise_legs gait: {start_gait} (no gait switching)")
+        w(" * assumptions:")
+        for a in env.assumptions():
+            w(f" *   - {_c(a)}")
+        w(f" * slicing: {len(m.relevant_edges)} relevant links kept, {len(m.sliced_edges)} sliced away;"
+          " operator exhibits are constant 1")
+        w(" * properties: " + ", ".join(self.props))
+        w(" * geometry: stable_tab[support bitmask] = CoG margin >= geometry.min_margin over the stride envelope")
+        w(" * event markers: 'HX <event>' (printf, seen by spin -DREPLAY -t); assertion n reads hx[n] */")
+        w("")
+        L, NT, CAP = self.L, len(self.tracked), self.cap
+        w(f"#define SUPPORT {_SUPPORT}")
+        w(f"#define LIFTING {_LIFTING}")
+        w(f"#define FREE {_FREE}")
+        w(f"#define LOWERING {_LOWERING}")
+        w(f"#define CAP {CAP}")
+        w("")
+        w("/* per tracked link t: the receiver's register, the sender's last sent value, the FIFO (oldest first,")
+        w("   unused slots 0) and its length */")
+        for t, e in enumerate(self.tracked):
+            link = g.edge(e)
+            w(f"/* link t={t} (#{e}): {link.kind.value} {link.src} -> {link.dst}"
+              + (f" when {_c(link.when)}" if link.when else "") + f"  [{_c(str(link.span))}] */")
+        n = max(NT, 1)
+        w(f"bool reg[{n}];")
+        w(f"bool out[{n}];")
+        w(f"bool qv[{n * CAP}];")
+        w(f"byte qn[{n}];")
+        w(f"byte phase[{L}];  /* SUPPORT, LIFTING, FREE, LOWERING */")
+        w(f"bool bump[{L}];")
+        nr, nm, nl = len(self.raisers), len(self.movers), len(self.lowerers)
+        w("/* raise_legs memories (" + ", ".join(sem.node_ids[k] for k in self.raisers)
+          + "): group and previous group as leg bitmasks, stage RAISE 0 / MOVE 1 / LOWER 2, armed */")
+        w(f"{self.mask_t} rl_grp[{max(nr, 1)}];")
+        w(f"{self.mask_t} rl_prev[{max(nr, 1)}];")
+        w(f"byte rl_stage[{max(nr, 1)}];")
+        w(f"bool rl_armed[{max(nr, 1)}];")
+        w("/* move_body memories (" + ", ".join(sem.node_ids[k] for k in self.movers) + "): moved */")
+        w(f"bool mb_moved[{max(nm, 1)}];")
+        w("/* lower_legs memories (" + ", ".join(sem.node_ids[k] for k in self.lowerers)
+          + "): whether captured, and the captured legs as a bitmask */")
+        w(f"bool ll_has[{max(nl, 1)}];")
+        w(f"{self.mask_t} ll_low[{max(nl, 1)}];")
+        w("")
+        w("/* scratch and report flags: kept out of the state vector */")
+        w(f"hidden byte wnt[{n}];")
+        w("hidden byte ti, tj, tq;")
+        w("hidden byte ovf;  /* 1 + the first tracked link whose FIFO was full this event, or 0 */")
+        w(f"hidden byte stable_tab[{1 << L}];")
+        self.asserts: list[tuple[str, str, str]] = []
+        for inv in m.inv.compiled:
+            if inv.name in self.props:
+                self.asserts.append((inv.name, inv.text, ""))
+        fifo_assert = -1
+        if "bounded-fifo" in self.props and self.tracked:
+            fifo_assert = len(self.asserts)
+            self.asserts.append(("bounded-fifo", "", "a send found the link's FIFO full"))
+        self.flag = {name: i for i, name in enumerate(dict.fromkeys(a[0] for a in self.asserts))}
+        if self.asserts:
+            w(f"hidden byte reported[{len(self.flag)}];  /* per property: " + ", ".join(self.flag) + " */")
+            w(f"hidden byte hx[{len(self.asserts)}];  /* always 0: names assertion n in pan's report as hx[n] */")
+            w("#ifdef REPLAY")
+            w("#define REPLAY_ON 1  /* spin -DREPLAY -t: replay a whole trail without stopping at assertions */")
+            w("#else")
+            w("#define REPLAY_ON 0")
+            w("#endif")
+        w("")
+        w("/* the message rule per relevant node: some exhibit register set, no inhibit register set */")
+        for k in sorted(m.relevant_nodes):
+            w(f"#define ACT_{k} {self.act_def(k)}  /* {sem.node_ids[k]} */")
+        w("#define SUPMASK (" + " + ".join(f"((phase[{i}] == SUPPORT) << {i})" for i in range(L)) + ")")
+        w("#define QUIET (" + (" && ".join(f"qn[{t}] == 0" for t in range(NT)) or "1") + ")")
+        w("")
+        w("inline deliver(t) {")
+        w("  reg[t] = qv[t * CAP];")
+        w("  tj = 0;")
+        w("  do :: tj < CAP - 1 -> qv[t * CAP + tj] = qv[t * CAP + tj + 1]; tj++ :: else -> break od;")
+        w("  qv[t * CAP + CAP - 1] = 0;")
+        w("  qn[t]--")
+        w("}")
+        w("")
+        self._settle(w)
+        self._check(w, fifo_assert)
+        self._init(w)
+        text = "\n".join(out) + "\n"
+        return PromelaModel(text, m, self.asserts, self.props, self.groups, self.tracked)
+
+    def _gait(self) -> str:
+        names = [str(self.g.node(self.sem.node_ids[k]).param("gait", FREE_GAIT)) for k in self.raisers]
+        return ", ".join(names) or "none (no raise_legs)"
+
+    def _settle(self, w) -> None:
+        sem, L = self.sem, self.L
+        w("/* after every event: memories follow activations, then every sender sends what changed */")
+        w("inline settle() {")
+        for r, k in enumerate(self.raisers):
+            sig = [self.reg(e) for e in sem.signals_in[k]]
+            signalled = "(" + " || ".join(sig) + ")" if sig else "0"
+            w(f"  /* {sem.node_ids[k]}: RAISE -> MOVE once the group is free; a signal counts only if seen"
+              " disabled in MOVE (armed) */")
+            w("  if")
+            w(f"  :: {self.act(k)} ->")
+            w(f"     if :: rl_stage[{r}] == 0 && rl_grp[{r}] != 0 && {self.all_in(f'rl_grp[{r}]', _FREE)} ->"
+              f" rl_stage[{r}] = 1 :: else -> skip fi;")
+            w(f"     if :: rl_stage[{r}] == 1 && !rl_armed[{r}] && !{signalled} -> rl_armed[{r}] = 1"
+              " :: else -> skip fi;")
+            w(f"     if :: rl_stage[{r}] == 1 && rl_armed[{r}] && {signalled} -> rl_stage[{r}] = 2;"
+              f" rl_armed[{r}] = 0 :: else -> skip fi")
+            w("  :: else -> skip")
+            w("  fi;")
+        for j, k in enumerate(self.movers):
+            w(f"  /* {sem.node_ids[k]}: moved resets when inactive */")
+            w(f"  if :: !{self.act(k)} && mb_moved[{j}] -> mb_moved[{j}] = 0 :: else -> skip fi;")
+        for j, k in enumerate(self.lowerers):
+            capture = " + ".join(f"((phase[{i}] != SUPPORT) << {i})" for i in range(L))
+            w(f"  /* {sem.node_ids[k]}: captures the legs not supporting when it becomes active */")
+            w(f"  if :: {self.act(k)} && !ll_has[{j}] -> ll_has[{j}] = 1; ll_low[{j}] = {capture}")
+            w(f"     :: !{self.act(k)} && ll_has[{j}] -> ll_has[{j}] = 0; ll_low[{j}] = 0")
+            w("     :: else -> skip fi;")
+        for t, e in enumerate(self.tracked):
+            link = self.g.edge(e)
+            s = sem.src[e]
+            cond = self.expr(link.when, s) if link.when is not None else "1"
+            want = self.act(s) if cond == "1" else f"({self.act(s)} && {cond})"
+            w(f"  wnt[{t}] = {want};  /* {link.kind.value} {link.src} -> {link.dst} */")
+        w("  /* a changed value is appended; into a full FIFO, it cancels the undelivered last message instead */")
+        w("  ti = 0;")
+        w("  do")
+        w("  :: ti < %d ->" % len(self.tracked))
+        w("     if :: wnt[ti] != out[ti] ->")
+        w("          if :: qn[ti] >= CAP -> qn[ti]--; qv[ti * CAP + qn[ti]] = 0; if :: ovf == 0 -> ovf = ti + 1"
+          " :: else -> skip fi")
+        w("             :: else -> qv[ti * CAP + qn[ti]] = wnt[ti]; qn[ti]++ fi;")
+        w("          out[ti] = wnt[ti]")
+        w("        :: else -> skip fi;")
+        w("     ti++")
+        w("  :: else -> break")
+        w("  od")
+        w("}")
+        w("")
+
+    def _check(self, w, fifo_assert: int) -> None:
+        w("/* the properties, after every event; each property reports once (the first violation found) */")
+        w("inline check() {")
+        for a, (name, text, _) in enumerate(self.asserts):
+            if name == "bounded-fifo":
+                w(f"  /* {a}: bounded-fifo: no send finds its link's FIFO full */")
+                f = self.flag[name]
+                w(f"  if :: ovf != 0 -> printf(\"HX overflow %d\\n\", ovf - 1) :: else -> skip fi;")
+                w(f"  if :: ovf != 0 && !reported[{f}] -> reported[{f}] = 1;"
+                  f" assert(ovf == 0 || hx[{a}] || REPLAY_ON) /* bounded-fifo */")
+                w("     :: else -> skip fi;")
+                continue
+            inv = next(c for c in self.m.inv.compiled if c.name == name and c.text == text)
+            ok = self.expr(text, None)
+            ok = f"!{ok}" if inv.never else ok
+            w(f"  /* {a}: {name}: {'never' if inv.never else 'always'} {_c(text)} */")
+            f = self.flag[name]
+            w(f"  if :: !reported[{f}] && !({ok}) -> reported[{f}] = 1;"
+              f" assert({ok} || hx[{a}] || REPLAY_ON) /* {name} */")
+            w("     :: else -> skip fi;")
+        w("  ovf = 0")
+        w("}")
+        w("")
+
+    def _init(self, w) -> None:
+        m, sem, g, L = self.m, self.sem, self.g, self.L
+        env = m.environment
+        w("init {")
+        w("  d_step {")
+        for mask in range(1 << L):
+            support = tuple(i for i in range(L) if mask >> i & 1)
+            if m.inv.margin(support) >= m.inv.min_margin:
+                w(f"    stable_tab[{mask}] = 1;")
+        start = m.initial().net  # only raise_legs' first group is read from it: static data of the gait
+        for r, k in enumerate(self.raisers):
+            w(f"    rl_grp[{r}] = {_mask(start.mem[k].group)};  /* {sem.node_ids[k]} starts with legs "
+              f"{list(start.mem[k].group)} */")
+        w("    settle();")
+        w("    /* start at rest: deliver what the first settle sent, lowest link first (as the native start) */")
+        w("    do")
+        w("    :: !QUIET -> tq = 0; do :: qn[tq] == 0 -> tq++ :: else -> break od; deliver(tq); settle()")
+        w("    :: else -> break")
+        w("    od;")
+        w("    ovf = 0;")
+        w("    check()")
+        w("  };")
+        w("  /* one option per event class; the loop blocks only when no event is possible (no-deadlock) */")
+        w("  do")
+        w("  :: atomic {")
+        w("     if")
+        for t, e in enumerate(self.tracked):
+            link = g.edge(e)
+            w(f"     :: d_step {{ qn[{t}] > 0 -> deliver({t}); printf(\"HX deliver {e}\\n\") }}"
+              f"  /* deliver {link.kind.value} {link.src} -> {link.dst} */")
+        quiet = "QUIET && " if m.max_delay == 0 else ""
+        env_on = env.bumps or env.slips
+        for leg in range(L):
+            up, down = self.up(leg), self.down(leg)
+            ph = f"phase[{leg}]"
+            opts = [
+                ("lift", f"{up} && !{down} && ({ph} == SUPPORT || {ph} == LOWERING)", f"{ph} = LIFTING"),
+                ("clear", f"{up} && !{down} && {ph} == LIFTING", f"{ph} = FREE"),
+                ("descend", f"{down} && !{up} && ({ph} == LIFTING || {ph} == FREE)", f"{ph} = LOWERING"),
+                ("touchdown", f"{down} && !{up} && {ph} == LOWERING", f"{ph} = SUPPORT; bump[{leg}] = 0"),
+            ]
+            if env_on and env.slips:
+                guard = f"{ph} == SUPPORT && !{up}"
+                if env.guarded_slips:
+                    guard += " && " + self._slip_guard(leg)
+                opts.append(("slip", guard, f"{ph} = LOWERING"))
+            if env_on and env.bumps:
+                opts.append(("bump", f"{up} && {ph} == FREE && !bump[{leg}]", f"bump[{leg}] = 1"))
+            opts.append(("unbump", f"{up} && bump[{leg}]", f"bump[{leg}] = 0"))
+            for name, guard, body in opts:
+                w(f"     :: d_step {{ {quiet}{guard} -> {body}; printf(\"HX percept {name} {leg}\\n\") }}"
+                  f"  /* percept {name} leg {leg} */")
+        for j, k in enumerate(self.movers):
+            w(f"     :: d_step {{ {quiet}{self.act(k)} && !mb_moved[{j}] -> mb_moved[{j}] = 1;"
+              f" printf(\"HX stroke_done {k}\\n\") }}  /* percept stroke_done {sem.node_ids[k]} */")
+        for r, k in enumerate(self.raisers):
+            for target, cond in self._advances(k):
+                base = (f"{self.act(k)} && rl_stage[{r}] == {_LOWER} && {self.all_in(f'rl_grp[{r}]', _SUPPORT)}")
+                w(f"     :: d_step {{ {base} && {cond} -> rl_prev[{r}] = rl_grp[{r}]; rl_grp[{r}] = {target};"
+                  f" rl_stage[{r}] = {_RAISE}; rl_armed[{r}] = 0; printf(\"HX advance {k} {target}\\n\") }}"
+                  f"  /* {sem.node_ids[k]} advances to legs {list(self.groups[target])} */")
+        w("     fi;")
+        w("     d_step { settle(); check() }")
+        w("     }")
+        w("  od")
+        w("}")
+
+    def _slip_guard(self, leg: int) -> str:
+        # Model._slip_allowed: one lost foothold at a time, and only under standing, unselected, unexhibited neighbours.
+        L = self.L
+        parts = [f"(phase[{i}] == SUPPORT || {self.selected_any(i)})" for i in range(L)]
+        for j in self.sem._adjacent[leg]:
+            parts.append(f"phase[{j}] == SUPPORT && !{self.up(j)} && !{self.selected_any(j)}")
+        return "(" + " && ".join(parts) + ")"
+
+    def _advances(self, k: int) -> list[tuple[int, str]]:
+        """Per target group mask, the condition (beyond the common guard) under which raise_legs may advance to it.
+
+        The gait's order is static, so per current group the rule is fixed: the next group of the gait (if
+        disjoint, and only once it supports), the first disjoint group (a group outside the gait), or the free
+        gait's choices (a single supporting leg not just recovered whose neighbours support).
+        """
+        r = self.raisers.index(k)
+        gait = str(self.g.node(self.sem.node_ids[k]).param("gait", FREE_GAIT))
+        groups = [tuple(x) for x in self.sem.gait_groups.get(gait, ())]
+        conds: dict[int, list[str]] = {}
+
+        def add(target: int, cond: str) -> None:
+            conds.setdefault(target, []).append(cond)
+
+        def free_rule(cur: int, at: str) -> None:
+            for leg in range(self.L):
+                if cur >> leg & 1:
+                    continue
+                c = self.all_phase((leg,) + tuple(self.sem._adjacent[leg]), _SUPPORT)
+                add(1 << leg, f"{at}{c}")
+
+        for cur in sorted(self.groups):
+            at = f"rl_grp[{r}] == {cur} && "
+            if not groups:
+                free_rule(cur, at)
+                continue
+            cur_t = self.groups[cur]
+            if cur_t in groups:
+                nxt = groups[(groups.index(cur_t) + 1) % len(groups)]
+                if not set(nxt) & set(cur_t):
+                    add(_mask(nxt), at + self.all_phase(nxt, _SUPPORT))
+                    continue
+            first = next((x for x in groups if not set(x) & set(cur_t)), None)
+            if first is not None:
+                add(_mask(first), at + self.all_phase(first, _SUPPORT))
+            else:
+                free_rule(cur, at)
+        return [(t, "(" + " || ".join(f"({c})" for c in cs) + ")") for t, cs in sorted(conds.items())]
+
+
+def _mask(group) -> int:
+    out = 0
+    for i in group:
+        out |= 1 << i
+    return out
+
+
+def _c(text: str) -> str:
+    """Text safe inside a C comment."""
+    return text.replace("*/", "* /").replace("/*", "/ *")
+
+
+def parse_trail(pm: PromelaModel, output: str) -> tuple[list[Event], int | None]:
+    """The events of a ``spin -DREPLAY -t`` run and the graph edge that overflowed last (None: none)."""
+    sem = pm.model.sem
+    events: list[Event] = []
+    edge: int | None = None
+    for line in output.splitlines():
+        words = line.split()
+        if "HX" not in words:
+            continue
+        words = words[words.index("HX") + 1:]
+        if len(words) < 2:
+            continue
+        if words[0] == "deliver":
+            events.append(Event.deliver(int(words[1])))
+        elif words[0] == "percept":
+            events.append(Event.sense(Percept(words[1]), int(words[2])))
+        elif words[0] == "stroke_done":
+            events.append(Event.sense(Percept.STROKE_DONE, node=sem.node_ids[int(words[1])]))
+        elif words[0] == "advance":
+            events.append(Event.advance(sem.node_ids[int(words[1])], pm.groups[int(words[2])]))
+        elif words[0] == "overflow":
+            edge = pm.tracked[int(words[1])]
+    return events, edge

@@ -1,0 +1,68 @@
+"""Seeded bugs are caught: every mutant spec is rejected with the property its header names."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+
+import pytest
+
+import hexnet
+from verify.check import Options, check
+from verify.counterexample import replay
+from verify.model import Model
+
+MUTANTS = pathlib.Path("tests/specs/mutants")
+EXPECTED = dict(line.split() for line in (MUTANTS / "EXPECTED").read_text().splitlines() if line.strip())
+
+
+def test_there_are_at_least_twelve_mutants():
+    assert len(EXPECTED) >= 12
+    assert sorted(EXPECTED) == sorted(p.stem for p in MUTANTS.glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_mutant_is_rejected_with_the_right_property(name):
+    prop = EXPECTED[name]
+    graph = hexnet.compile(hexnet.load(MUTANTS / f"{name}.yaml"))
+    v = check(graph, Options(properties=(prop,)))
+    result = v.properties[0]
+    assert v.verdict == "violated" and result.name == prop and result.holds is False
+    cex = result.counterexample
+    assert cex is not None
+    if prop in ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-deadlock",
+                "bounded-fifo"):
+        _, violated = replay(Model(graph), cex.to_json())
+        assert prop in violated
+
+
+@pytest.mark.parametrize("path", ["spec/hexapod.yaml", "spec/dante2.yaml"])
+def test_shipped_networks_hold_the_safety_properties(path):
+    graph = hexnet.compile(hexnet.load(path))
+    props = ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-leg-recovered-twice",
+             "no-deadlock", "bounded-fifo", "bump-response")
+    v = check(graph, Options(properties=props))
+    assert v.verdict == "holds", [(p.name, p.holds) for p in v.properties]
+
+
+def test_paper_literal_network_races_under_async_but_not_sync():
+    from hexnet.semantics import Mode
+
+    graph = hexnet.compile(hexnet.load("tests/specs/hexapod_paper_literal.yaml"))
+    a = check(graph, Options(properties=("free-contact-exclusive",)))
+    s = check(graph, Options(mode=Mode.SYNC, properties=("free-contact-exclusive",)))
+    assert a.verdict == "violated" and s.verdict == "holds"
+
+
+@pytest.mark.skipif(not os.environ.get("HEXNET_SOAK"), reason="a 150k-state search: runs in make soak")
+def test_unbounded_delay_shows_the_residual_race_of_the_shipped_spec():
+    """With unbounded delay, free_leg's inhibit of contact_leg can still be in flight when the step ends."""
+    graph = hexnet.compile(hexnet.load("spec/hexapod.yaml"))
+    from verify.model import Environment
+
+    v = check(graph, Options(properties=("free-contact-exclusive",), max_delay=None, first_violation=True,
+                             environment=Environment(bumps=False, slips=False)))
+    assert v.verdict == "violated"
+    cex = v.properties[0].counterexample
+    texts = [st.text for st in cex.steps]
+    assert any("lift" in t for t in texts) and texts[-1].startswith("deliver inhibit raise_legs -> contact_leg")

@@ -1,0 +1,85 @@
+"""`hexnet check`, `hexnet replay` and `hexnet export` end to end, as a user runs them."""
+
+from __future__ import annotations
+
+import json
+
+from hexnet import cli
+
+NO_SUPPORT = "tests/specs/mutants/no_support.yaml"
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    rc = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    assert "Traceback" not in err and "internal error" not in err
+    return rc, out, err
+
+
+def test_check_holds_exit_0_with_the_verdict_table(capsys):
+    rc, out, _ = run(capsys, "check", "spec/hexapod.yaml", "--property", "adjacent-never-both-free",
+                     "--property", "no-deadlock")
+    assert rc == 0
+    assert out.startswith("spec/hexapod.yaml: holds") and "adjacent-never-both-free  holds" in out
+    assert "assumptions:" in out and "stability:" in out
+
+
+def test_check_violation_exit_1_saves_plots_and_replays(capsys, tmp_path):
+    trace, plot = tmp_path / "cex.json", tmp_path / "cex.png"
+    rc, out, err = run(capsys, "check", NO_SUPPORT, "--property", "adjacent-never-both-free",
+                       "--trace-out", trace, "--trace-plot", plot)
+    assert rc == 1 and "VIOLATED" in out and "counterexample for adjacent-never-both-free" in out
+    assert f"{NO_SUPPORT}:" in out and plot.stat().st_size > 1000
+    data = json.loads(trace.read_text())
+    assert data["property"] == "adjacent-never-both-free" and data["events"][-1]["percept"] == "lift"
+    rc, out, _ = run(capsys, "replay", trace)
+    assert rc == 1 and "violates adjacent-never-both-free" in out
+
+
+def test_check_json_has_the_documented_keys(capsys):
+    rc, out, _ = run(capsys, "check", NO_SUPPORT, "--property", "adjacent-never-both-free", "--format", "json")
+    d = json.loads(out)
+    assert rc == 1 and d["verdict"] == "violated" and d["backend"] == "native" and d["mode"] == "async"
+    assert {"states", "transitions", "depth", "assumptions", "timing"} <= set(d)
+    (p,) = d["properties"]
+    assert p["name"] == "adjacent-never-both-free" and p["holds"] is False and p["counterexample"]["events"]
+
+
+def test_budget_exit_3_says_what_was_covered(capsys):
+    rc, out, _ = run(capsys, "check", "spec/hexapod.yaml", "--property", "no-deadlock", "--max-states", "300")
+    assert rc == 3 and "inconclusive: stopped by max-states" in out and "not decided" in out
+
+
+def test_usage_and_input_errors_exit_2(capsys, tmp_path):
+    rc, _, err = run(capsys, "check", "spec/hexapod.yaml", "--property", "nope")
+    assert rc == 2 and "unknown property 'nope'" in err
+    rc, _, err = run(capsys, "check", "spec/hexapod.yaml", "--max-delay", "soon")
+    assert rc == 2 and "--max-delay" in err
+    rc, _, err = run(capsys, "check", "spec/hexapod.yaml", "--environment", "earthquake")
+    assert rc == 2 and "earthquake" in err
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robot: [unclosed\n")
+    rc, _, err = run(capsys, "check", bad)
+    assert rc == 2 and f"{bad}:" in err
+    junk = tmp_path / "junk.json"
+    junk.write_text("{not json")
+    rc, _, err = run(capsys, "replay", junk)
+    assert rc == 2 and "not a counterexample" in err
+
+
+def test_a_spec_with_lint_findings_is_still_checked(capsys):
+    rc, out, _ = run(capsys, "check", "tests/specs/mutants/gait_adjacent_no_support.yaml",
+                     "--property", "adjacent-never-both-free")
+    assert rc == 1 and "VIOLATED" in out
+
+
+def test_list_properties(capsys):
+    rc, out, _ = run(capsys, "check", "spec/hexapod.yaml", "--list-properties")
+    assert rc == 0 and "every-leg-recovers" in out and "cog-in-support" in out
+
+
+def test_export_promela_is_deterministic(capsys, tmp_path):
+    a, b = tmp_path / "a.pml", tmp_path / "b.pml"
+    assert run(capsys, "export", "promela", "spec/hexapod.yaml", "-o", a)[0] == 0
+    assert run(capsys, "export", "promela", "spec/hexapod.yaml", "-o", b)[0] == 0
+    assert a.read_bytes() == b.read_bytes() and b"init" in a.read_bytes()
