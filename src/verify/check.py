@@ -18,7 +18,7 @@ from verify.liveness import fair_lasso
 from verify.model import Environment, Model
 from verify.search import Budget, Exploration, explore
 
-__all__ = ["Options", "PropertyResult", "Verdict", "check", "property_names", "BUILTIN_PROPERTIES"]
+__all__ = ["Options", "PropertyResult", "Verdict", "check", "overall", "property_names", "BUILTIN_PROPERTIES"]
 
 BUILTIN_PROPERTIES = {
     "no-deadlock": "some step of the network or the robot (not only a bump or slip) is always possible",
@@ -138,12 +138,7 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
         results.append(dataclasses.replace(res, doc=known["gait-cycles"]))
     if "gait-switching" in wanted:
         results.append(dataclasses.replace(_gait_switching(graph, options), doc=known["gait-switching"]))
-    if any(r.holds is False for r in results):
-        verdict = "violated"
-    elif any(r.holds is None for r in results):
-        verdict = "inconclusive"
-    else:
-        verdict = "holds"
+    verdict = overall(results)
     assumptions = list(model.environment.assumptions())
     assumptions.append("messages in flight may be overtaken by " + (
         "any number of world events (unbounded delay)" if model.max_delay is None else
@@ -156,6 +151,15 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
                 "bytes_per_state": _bytes_per_state(ex)}
     return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
                    "native", assumptions, stability(model, ex), coverage, ex.seconds, extra)
+
+
+def overall(results: Sequence[PropertyResult]) -> str:
+    """The verdict of a set of property results: violated beats not decided beats holds."""
+    if any(r.holds is False for r in results):
+        return "violated"
+    if any(r.holds is None for r in results):
+        return "inconclusive"
+    return "holds"
 
 
 def _bytes_per_state(ex: Exploration) -> int | None:

@@ -24,7 +24,7 @@ import time
 
 from hexnet.errors import SemanticsError, UsageError
 from hexnet.graph import NetGraph
-from verify.check import Options, PropertyResult, Verdict, property_names
+from verify.check import Options, PropertyResult, Verdict, overall, property_names
 from verify.counterexample import build
 from verify.promela import parse_trail, translate
 
@@ -127,12 +127,7 @@ def check_spin(graph: NetGraph, options: Options = Options()) -> Verdict:
             disagreements.append(f"{name}: SPIN's trail does not replay in the native model: {exc}")
             cex = None
         results.append(PropertyResult(name, False, known[name], cex))
-    if any(r.holds is False for r in results):
-        verdict = "violated"
-    elif any(r.holds is None for r in results):
-        verdict = "inconclusive"
-    else:
-        verdict = "holds"
+    verdict = overall(results)
     model = pm.model
     coverage = {"complete": complete, "stopped_by": stopped_by, "frontier": 0,
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
