@@ -394,7 +394,6 @@ def _load_for_check(path: str):
 def _check_options(args):
     from hexnet.semantics import Mode
     from verify.check import Options
-    from verify.model import Environment
     from verify.search import Budget
 
     delay: object = "spec"
@@ -409,8 +408,7 @@ def _check_options(args):
     bad = words - {"bump", "slip", "crumble", "none", "unguarded"}
     if bad:
         raise _UsageExit(f"--environment: unknown event {sorted(bad)[0]!r} (use bump, slip, none, unguarded)")
-    env = Environment(bumps="bump" in words, slips=bool(words & {"slip", "crumble"}),
-                      guarded_slips="unguarded" not in words)
+    env = _environment(words)
     for name in ("max_states", "max_depth"):
         value = getattr(args, name)
         if value is not None and value < 1:
@@ -419,6 +417,14 @@ def _check_options(args):
         raise _UsageExit("--timeout must be positive")
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
     return Options(Mode(args.mode), tuple(args.property), budget, env, delay)
+
+
+def _environment(words: set[str]):
+    """The checker's environment from ``--environment`` words (bump, slip/crumble, unguarded)."""
+    from verify.model import Environment
+
+    return Environment(bumps="bump" in words, slips=bool(words & {"slip", "crumble"}),
+                       guarded_slips="unguarded" not in words)
 
 
 class _UsageExit(Exception):
@@ -495,11 +501,9 @@ def cmd_replay(args) -> int:
         return EXIT_INPUT
     from hexnet.semantics import Mode
     from verify.counterexample import replay
-    from verify.model import Environment, Model
+    from verify.model import Model
 
-    env_words = set(str(data.get("environment", "bump,slip")).split(","))
-    env = Environment(bumps="bump" in env_words, slips=bool(env_words & {"slip", "crumble"}),
-                      guarded_slips="unguarded" not in env_words)
+    env = _environment(set(str(data.get("environment", "bump,slip")).split(",")))
     try:
         model = Model(graph, Mode(data.get("mode", "async")), environment=env,
                       max_delay=data.get("max_delay", "spec"))

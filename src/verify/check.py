@@ -194,8 +194,7 @@ def _events_along(model: Model, ex: Exploration, start: int, loop: list[int]) ->
     for ev in _path(model, ex, start):
         s, _ = model.step(s, ev)
     events = []
-    targets = loop
-    for target in targets:
+    for target in loop:
         for ev in model.events(s):
             t, _ = model.step(s, ev)
             if _index_of(model, ex, t) == target:

@@ -26,11 +26,10 @@ from hashlib import blake2b
 from typing import Iterable, Sequence
 
 from hexnet.graph import NetGraph
-from hexnet.invariants import Invariants
-from hexnet.semantics import (Event, EventKind, LowerMemory, Mode, MoveBodyMemory, NetState, Percept,
-                              RaiseMemory, Semantics, Stage)
+from hexnet.invariants import Invariants, _refs
+from hexnet.semantics import Event, EventKind, Mode, NetState, Percept, Semantics, Stage
 from hexnet.spec.model import LinkKind
-from hexnet.vocabulary import FREE_GAIT, Phase
+from hexnet.vocabulary import Phase
 
 __all__ = ["Environment", "ModelState", "Model", "DISCRETE_KINDS"]
 
@@ -113,7 +112,6 @@ class Model:
         self.sliced_edges = tuple(e for e in range(sem.n_edges) if e not in self._relevant_set)
         self._tracked = tuple(e for e in relevant if not sem.operator_edge[e])
         self._free_leg = tuple(tuple(k for k in sem.up[leg]) for leg in range(sem.legs))
-        self._gait_names = (FREE_GAIT,) + tuple(sorted(sem.gait_groups))
         self._groups = self._all_groups()
         # With max_delay 0 no world event may overtake any message: ages are always 0, not kept.
         self._aging = self.max_delay is not None and self.max_delay > 0
@@ -127,7 +125,7 @@ class Model:
         sem = self.sem
         rel = {k for k, kind in enumerate(sem.kinds) if kind in DISCRETE_KINDS}
         for c in self.inv.compiled:  # behaviors an invariant observes
-            for nid in _active_refs(c.text):
+            for nid in _refs(c.text):
                 if nid in sem.index:
                     rel.add(sem.index[nid])
         changed = True
@@ -226,7 +224,6 @@ class Model:
         return self._project(ModelState(new, ages)), overflow
 
     def _age(self, state: ModelState, new: NetState, event: Event) -> tuple[tuple[int, ...], ...]:
-        old = state.net
         bump = 1 if event.kind is EventKind.PERCEPT else 0
         out = []
         for idx, e in enumerate(self._tracked):
@@ -241,7 +238,6 @@ class Model:
             elif n < len(a):
                 a = a[:n]
             out.append(a)
-        del old
         return tuple(out)
 
     def _project(self, state: ModelState) -> ModelState:
@@ -279,9 +275,6 @@ class Model:
         return blake2b(raw, digest_size=16).digest()
 
 
-_STAGES = {Stage.RAISE: 0, Stage.MOVE: 1, Stage.LOWER: 2}
-
-
 def _picker(items: tuple[int, ...]):
     if not items:
         return lambda seq: ()
@@ -289,9 +282,3 @@ def _picker(items: tuple[int, ...]):
         only = items[0]
         return lambda seq: (seq[only],)
     return operator.itemgetter(*items)
-
-
-def _active_refs(text: str) -> list[str]:
-    import re
-
-    return re.findall(r"active\('([^']+)'\)", text)

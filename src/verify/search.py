@@ -14,6 +14,7 @@ from array import array
 from dataclasses import dataclass, field
 
 from hexnet.semantics import Event, EventKind, Percept
+from hexnet.vocabulary import Phase
 from verify.model import Model, ModelState
 
 __all__ = ["Budget", "Finding", "Exploration", "explore"]
@@ -190,8 +191,6 @@ def _observe(model: Model, out: Exploration, i: int, s: ModelState, depth: int) 
         key = v.name
         if key not in out.findings:
             out.findings[key] = Finding(v.name, v.text, i, depth)
-    from hexnet.vocabulary import Phase
-
     support = tuple(k for k, p in enumerate(s.net.phase) if p is Phase.SUPPORT)
     if support not in out.supports:
         out.supports[support] = i
