@@ -123,7 +123,7 @@ class Executor:
         self.sensors = sensors
         self.feet = [list(leg.foot) for leg in sensors.legs]
         self.lift_base = [leg.foot[2] for leg in sensors.legs]
-        self._was_up = [False] * graph.legs
+        self._was_up: tuple[bool, ...] = (False,) * graph.legs
         self.resume_gait: str | None = None
         self.free_steps = 0  # spontaneous free-gait steps taken to unweave legs at their limits
         self._monitored: NetState | None = None
@@ -138,11 +138,35 @@ class Executor:
         self._kinds = self.sem.kinds
         self._legs_of = tuple(n.leg for n in graph.nodes)
         self.stroke_legs = max((len(g.groups) for g in graph.gaits), default=6)
+        # Caches of pure functions of the (immutable) state and activations, keyed by identity:
+        # a tick in which no event happened reuses them instead of asking the semantics again.
+        self._cand_state: NetState | None = None
+        self._cand: list[tuple[tuple[Percept, Callable[[LegSensors], bool]], ...] | None] = [None] * graph.legs
+        self._idle_raisers: NetState | None = None  # a state in which no raiser can advance
+        self._plan_acts: tuple[bool, ...] | None = None
+        self._ups: tuple[bool, ...] = ()  # per leg: a free_leg behavior drives it
+        self._plan: list[tuple[Action, int]] = []  # the continuous actions of the active behaviors
+        self._moving = False
+        self._pcache: list[dict[str, object]] = [{} for _ in graph.nodes]
+        self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
+        self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
+        self._plan_for(self.acts)
 
     # -- parameters (the planners' seam) ---------------------------------------------------------
     def param(self, k: int, name: str) -> float:
+        """Behavior ``k``'s parameter ``name`` (its spec value, or :data:`DEFAULTS`); numbers as floats.
+
+        Cached: change parameters through :meth:`set_param`.
+        """
+        cache = self._pcache[k]
+        try:
+            return cache[name]  # type: ignore[return-value]
+        except KeyError:
+            pass
         value = self.params[k].get(name, DEFAULTS.get(name))
-        return float(value) if isinstance(value, (int, float)) else value  # type: ignore[return-value]
+        value = float(value) if isinstance(value, (int, float)) else value
+        cache[name] = value
+        return value  # type: ignore[return-value]
 
     def set_param(self, target: str, name: str, value) -> None:
         """Set ``name`` on a behavior instance (``free_leg[2]``) or on every instance of a behavior (``free_leg``)."""
@@ -151,6 +175,7 @@ class Executor:
             raise UsageError(f"no behavior {target!r} in the network")
         for k in nodes:
             self.params[k][name] = value
+            self._pcache[k].pop(name, None)
         if name == "gait":
             for k in nodes:
                 if k in self.sem.raisers:
@@ -166,7 +191,23 @@ class Executor:
             if not self.due[event.edge]:
                 self._pending = [e for e in self._pending if e != event.edge]
         self._note_sends(before)
-        self.acts = self.sem.activations(self.state)
+        self.acts = acts = self.sem.activations(self.state)
+        if acts is not self._plan_acts:
+            self._plan_for(acts)
+
+    def _plan_for(self, acts: tuple[bool, ...]) -> None:
+        """What follows from the activations alone: legs driven up, moving, the actions to run."""
+        sem = self.sem
+        self._plan_acts = acts
+        self._ups = tuple(any(acts[k] for k in sem.up[leg]) for leg in range(sem.legs))
+        self._moving = any(acts[k] for k in sem.movers)
+        plan = []
+        for k, kind in enumerate(self._kinds):
+            if acts[k]:
+                fn = ACTIONS.get(kind)
+                if fn is not None:
+                    plan.append((fn, k))
+        self._plan = plan
 
     def _note_sends(self, before) -> None:
         """Give each newly sent message a delivery time (seeded), keeping per-link order."""
@@ -175,16 +216,25 @@ class Executor:
             return
         now = self.time
         lo, hi = self.delay
-        for e, q in enumerate(chans):
+        old = before if before is not None else ((),) * len(chans)
+        emptied = False
+        for e, (q, was) in enumerate(zip(chans, old)):
+            if q is was:
+                continue  # the semantics rebuilds only the channels it changes
             due = self.due[e]
-            if len(due) == len(q):
+            n = len(q)
+            if len(due) == n:
                 continue
-            while len(due) < len(q):
+            had = bool(due)
+            while len(due) < n:
                 t = now if self.mode is Mode.SYNC else now + self.rng.uniform(lo, hi)
                 due.append(max(t, due[-1]) if due else t)
-            while len(due) > len(q):  # a coalesced send cancelled the newest undelivered message
+            while len(due) > n:  # a coalesced send cancelled the newest undelivered message
                 due.pop()
-        self._pending = [e for e, due in enumerate(self.due) if due]
+            if had != bool(due):
+                emptied = True
+        if emptied or before is None:
+            self._pending = [e for e, due in enumerate(self.due) if due]
 
     def _deliver_due(self) -> bool:
         """Deliver every message due by now, oldest first (ties by link index)."""
@@ -203,31 +253,53 @@ class Executor:
             self.apply(Event.deliver(best))
             progressed = True
 
+    def _candidates(self, leg: int) -> tuple[tuple[Percept, Callable[[LegSensors], bool]], ...]:
+        """The percepts the semantics makes possible on ``leg`` now, in :data:`_SENSED` order, with their tests."""
+        state = self.state
+        if state is not self._cand_state:
+            self._cand_state = state
+            self._cand = [None] * self.sem.legs
+        c = self._cand[leg]
+        if c is None:
+            possible = self.sem.leg_percepts(state, self.acts, leg)
+            c = self._cand[leg] = tuple((q, test) for q, test in _SENSED.items() if q in possible)
+        return c
+
     def _percepts(self, s: Sensors) -> bool:
         """Apply every percept the sensors show and the semantics enables; True if any applied."""
-        state, acts, sem = self.state, self.acts, self.sem
+        sem = self.sem
         applied = False
+        legs = s.legs
         for leg in range(sem.legs):
             # The semantics says which percepts are possible; the sensors say which one happened.
-            L = s.legs[leg]
-            possible = sem.leg_percepts(state, acts, leg)
-            p = next((q for q in _SENSED if q in possible and _SENSED[q](L)), None)
-            if p is not None:
-                if p is Percept.BUMP:
-                    self.bumps_now.append(leg)
-                self.apply(Event.sense(p, leg))
-                state, acts, applied = self.state, self.acts, True
+            cands = self._candidates(leg)
+            if not cands:
+                continue
+            L = legs[leg]
+            for p, test in cands:
+                if test(L):
+                    if p is Percept.BUMP:
+                        self.bumps_now.append(leg)
+                    self.apply(Event.sense(p, leg))
+                    applied = True
+                    break
+        state, acts = self.state, self.acts
         for k in sem.movers:
             if acts[k] and not state.mem[k].moved and self._stroke_done(k, s):  # type: ignore[union-attr]
                 self.apply(Event.sense(Percept.STROKE_DONE, node=sem.node_ids[k]))
                 applied = True
+        if self.state is self._idle_raisers:
+            return applied  # the state in which no raiser could advance, unchanged since
+        advanced = False
         for k in sem.raisers:
             groups = sem._advance_candidates(self.state, self.acts, k)
             events = [Event.advance(sem.node_ids[k], g) for g in groups]
             if events:
                 self.apply(self._choose(events, s))
-                applied = True
-        return applied
+                advanced = True
+        if not advanced:
+            self._idle_raisers = self.state
+        return applied or advanced
 
     def _stroke_length(self) -> float:
         """Body advance per step: a leg's stroke (the stride) spread over the groups that support it."""
@@ -242,8 +314,8 @@ class Executor:
 
     def _blocked(self, s: Sensors) -> list[int]:
         """Supporting legs at the end of their reach: the body cannot advance further on them."""
-        return [leg for leg in range(self.sem.legs)
-                if self.state.phase[leg] is Phase.SUPPORT and s.legs[leg].at_limit]
+        phase = self.state.phase
+        return [leg for leg, L in enumerate(s.legs) if L.at_limit and phase[leg] is Phase.SUPPORT]
 
     def _stroke_done(self, k: int, s: Sensors) -> bool:
         moved = s.body.position[0] - self.move_start_x
@@ -252,11 +324,12 @@ class Executor:
         stalled = self._stalled >= STALL_TICKS and not any(self.state.bump)
         if moved < self._stroke_length() - 1e-6 and not self._blocked(s) and not stalled:
             return False
-        return all(abs(self.feet[leg][0] - self._front_x(leg)) < 0.01 or self.state.phase[leg] is Phase.SUPPORT
+        phase, fronts = self.state.phase, self._fronts
+        return all(abs(self.feet[leg][0] - fronts[leg]) < 0.01 or phase[leg] is Phase.SUPPORT
                    for leg in range(self.sem.legs))
 
     def _front_x(self, leg: int) -> float:
-        return self.geometry.foot(leg)[0] + self.geometry.stride / 2
+        return self._fronts[leg]
 
     def _unweave(self, s: Sensors) -> None:
         """A supporting leg at its limit: take one free-gait step (it moves the most limiting leg), then resume."""
@@ -279,7 +352,7 @@ class Executor:
             return events[0]
 
         def extension(e: Event) -> float:
-            return min(s.legs[leg].foot[0] - self.geometry.foot(leg)[0] for leg in e.group)
+            return min(s.legs[leg].foot[0] - self._homes[leg][0] for leg in e.group)
         return min(events, key=lambda e: (extension(e), e.group))
 
     # -- one control period -----------------------------------------------------------------------
@@ -288,27 +361,24 @@ class Executor:
         s = self.sensors
         self.events = []
         self.bumps_now = []
-        was_moving = any(self.acts[k] for k in self.sem.movers)
+        was_moving = self._moving
         for _ in range(64):  # discrete events settle within the tick
             if not (self._deliver_due() | self._percepts(s)):
                 break
         self._unweave(s)
-        for leg in range(self.sem.legs):
-            up = any(self.acts[k] for k in self.sem.up[leg])
-            if up and not self._was_up[leg]:
-                self.lift_base[leg] = s.legs[leg].foot[2]  # lift from where the foot stands now
-            self._was_up[leg] = up
-        moving = any(self.acts[k] for k in self.sem.movers)
-        if moving and not was_moving and not any(self.state.mem[k].moved for k in self.sem.movers):  # type: ignore[union-attr]
+        ups, was_up, legs = self._ups, self._was_up, s.legs
+        if ups != was_up:
+            for leg, up in enumerate(ups):
+                if up and not was_up[leg]:
+                    self.lift_base[leg] = legs[leg].foot[2]  # lift from where the foot stands now
+            self._was_up = ups
+        if self._moving and not was_moving and not any(self.state.mem[k].moved for k in self.sem.movers):  # type: ignore[union-attr]
             self.move_start_x = s.body.position[0]
         ctx = _Ctx(self, s, self.dt, self.feet, 0.0, [])
-        for k, kind in enumerate(self._kinds):
-            if self.acts[k]:
-                fn = ACTIONS.get(kind)
-                if fn is not None:
-                    fn(ctx, k)
+        for fn, k in self._plan:
+            fn(ctx, k)
         self.body_speed = ctx.body_speed
-        self.world.command(Command([tuple(f) for f in self.feet], ctx.body_speed, ctx.foot_speed))  # type: ignore[misc]
+        self.world.command(Command([(f[0], f[1], f[2]) for f in self.feet], ctx.body_speed, ctx.foot_speed))
         x0 = s.body.position[0]
         self.sensors = s = self.world.step(self.dt)
         self.time += self.dt
@@ -340,7 +410,7 @@ class Executor:
 def _contact(ctx: _Ctx, k: int) -> None:
     ex = ctx.ex
     leg = ex._legs_of[k]
-    if any(ex.acts[j] for j in ex.sem.up[leg]):
+    if ex._ups[leg]:
         return  # free_leg drives this leg; contact_leg yields (they are exclusive, paper Fig. 3)
     L = ctx.sensors.legs[leg]
     if not L.contact:
@@ -363,7 +433,7 @@ def _free(ctx: _Ctx, k: int) -> None:
         L = ctx.sensors.legs[leg]
         ctx.feet[leg][2] = max(ctx.feet[leg][2], L.foot[2]) + RAISE_SPEED * ctx.dt
         if L.at_limit:  # out of reach upwards: draw the foot in towards the hip as it rises
-            hip_x = ex.geometry.foot(leg)[0]
+            hip_x = ex._homes[leg][0]
             ctx.feet[leg][0] = L.foot[0] - math.copysign(RAISE_SPEED * ctx.dt, L.foot[0] - hip_x)
         ex.lift_base[leg] = ctx.feet[leg][2] - ex.param(k, "lift_height")
         return
@@ -387,14 +457,16 @@ def _move_body(ctx: _Ctx, k: int) -> None:
 @action("move_legs")
 def _move_legs(ctx: _Ctx, k: int) -> None:
     ex = ctx.ex
+    phase, bump = ex.state.phase, ex.state.bump
     for leg in range(ex.sem.legs):
-        if ex.state.phase[leg] is Phase.FREE and not ex.state.bump[leg]:
-            front = ex._front_x(leg)
+        if phase[leg] is Phase.FREE and not bump[leg]:
+            front = ex._fronts[leg]
             step = ex.param(k, "swing_speed") * 3 * ctx.dt
-            x = ctx.feet[leg][0]
-            ctx.feet[leg][0] = min(front, x + step) if x < front else max(front, x - step)
-            y, home = ctx.feet[leg][1], ex.geometry.foot(leg)[1]  # back to the tread line
-            ctx.feet[leg][1] = min(home, y + step) if y < home else max(home, y - step)
+            foot = ctx.feet[leg]
+            x = foot[0]
+            foot[0] = min(front, x + step) if x < front else max(front, x - step)
+            y, home = foot[1], ex._homes[leg][1]  # back to the tread line
+            foot[1] = min(home, y + step) if y < home else max(home, y - step)
 
 
 def _posture(ctx: _Ctx, k: int, axis: str) -> None:

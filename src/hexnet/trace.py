@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from json.encoder import encode_basestring_ascii as _quote
 from typing import IO, Iterable
 
 __all__ = ["Tick", "Trace", "read_trace"]
@@ -41,6 +42,29 @@ class Tick:
                 "contact": [int(c) for c in self.contact], "margin": r(self.margin), "gait": self.gait,
                 "events": list(self.events), "bumps": list(self.bumps)}
 
+    def to_line(self) -> str:
+        """``json.dumps(self.to_json(), sort_keys=True)``, byte for byte, without building the dict.
+
+        Written out by hand because a long run writes tens of thousands of ticks; a test holds
+        it to the ``json`` module's output.
+        """
+        body, feet = self.body, self.feet
+        nums = [repr(round(v, 4)) for v in (*body, *[v for f in feet for v in f], self.margin, self.pitch, self.roll)]
+        nums.append(repr(round(self.t, 3)))
+        if "n" in "".join(nums):  # inf or nan: json spells them differently
+            return json.dumps(self.to_json(), sort_keys=True)
+        template = _TEMPLATES.get(len(feet))
+        if template is None:
+            legs = ", ".join(["[%s, %s, %s]"] * len(feet))
+            template = _TEMPLATES[len(feet)] = (
+                '{"body": [%s, %s, %s], "bumps": [%s], "contact": [%s], "events": [%s], "feet": [' + legs
+                + '], "gait": %s, "margin": %s, "phase": [%s], "pitch": %s, "roll": %s, "t": %s}')
+        n = len(nums)
+        return template % (nums[0], nums[1], nums[2], ", ".join([str(int(b)) for b in self.bumps]),
+                           ", ".join(["1" if c else "0" for c in self.contact]),
+                           ", ".join(map(_quote, self.events)), *nums[3:n - 4], _quote(self.gait), nums[n - 4],
+                           ", ".join([str(int(p)) for p in self.phase]), nums[n - 3], nums[n - 2], nums[n - 1])
+
     @staticmethod
     def from_json(d: dict) -> Tick:
         return Tick(d["t"], tuple(d["body"]), d["pitch"], d["roll"], tuple(tuple(f) for f in d["feet"]),
@@ -67,11 +91,15 @@ class Trace:
         header = {"legs": self.legs, "left": list(self.left), "right": list(self.right), "dt": self.dt,
                   "meta": self.meta}
         fh.write(json.dumps({"header": header}, sort_keys=True) + "\n")
-        for tick in self.ticks:
-            fh.write(json.dumps(tick.to_json(), sort_keys=True) + "\n")
+        lines = [tick.to_line() for tick in self.ticks]
+        if lines:
+            fh.write("\n".join(lines) + "\n")
 
     def times(self) -> list[float]:
         return [k.t for k in self.ticks]
+
+
+_TEMPLATES: dict[int, str] = {}
 
 
 def read_trace(lines: Iterable[str]) -> Trace:
