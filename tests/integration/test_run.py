@@ -112,7 +112,7 @@ def test_cli_run_writes_trace_metrics_and_plots(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args", [["--gait", "gallop"], ["--terrain", "lava"], ["--minutes", "0"],
-                                  ["--switch-at", "x:wave"], ["--world", "sim2d"]])
+                                  ["--switch-at", "x:wave"], ["--world", "mars"]])
 def test_cli_run_bad_input_exits_2(tmp_path, args, capsys):
     """Unknown gaits, terrains, worlds and malformed options exit 2 with a message, no traceback."""
     code = main(["run", str(ROOT / "spec" / "hexapod.yaml"), "--out", str(tmp_path), *args])

@@ -1,0 +1,154 @@
+"""A planar two-link leg (hip and knee pitch) in the sagittal plane: kinematics and its pymunk bodies.
+
+Coordinates are the body frame projected on the plane: ``(x, z)``, x forward, z up, the hip at
+``(hip_x, 0)``. The femur leaves the hip at the absolute angle ``a1`` (from the body's +x axis,
+counter-clockwise, so pointing down is about ``-pi/2``); the tibia leaves the knee at ``a2``.
+Joints are ``(hip, knee) = (a1, a2 - a1)``: the knee is negative, folding the tibia clockwise, so
+the knee sits ahead of the hip-to-foot line ("knee forward"), one IK branch for every leg.
+
+The 3D leg of the spec (hip yaw, hip pitch, knee) becomes a pitch-pitch chain with the spec's
+femur and tibia lengths; the coxa and the yaw, which only move the foot sideways in 3D, have no
+counterpart in the plane. The foot is a circle at the tibia's end; the point the sensors report
+(and the references address) is its sole, the circle's lowest point.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import pymunk
+
+from hexnet.errors import UsageError
+
+__all__ = ["PlanarLimits", "PlanarLeg", "LegBodies", "FOOT_RADIUS"]
+
+FOOT_RADIUS = 0.02
+"""m: radius of the foot's collision circle."""
+
+
+@dataclass(frozen=True, slots=True)
+class PlanarLimits:
+    """Joint ranges (rad) of a planar leg: ``hip`` is the femur's angle from the body's +x axis,
+    ``knee`` the tibia's angle from the femur's line (negative: folded clockwise, knee forward).
+
+    The knee reaches -3.0 rad (172 deg) so a foot 0.20 m below the hip can lift 0.12 m on the
+    shipped hexapod's 0.22 m femur and 0.28 m tibia; the hip spans from pointing well backwards
+    down to slightly above the horizontal.
+    """
+
+    hip: tuple[float, float] = (-2.9, 0.9)
+    knee: tuple[float, float] = (-3.0, -0.08)
+
+    def __post_init__(self) -> None:
+        for name in ("hip", "knee"):
+            lo, hi = getattr(self, name)
+            if not lo <= hi:
+                raise UsageError(f"planar joint limits {name}: lower bound {lo} is above upper bound {hi}")
+        if self.knee[1] > 0 or self.knee[0] < -math.pi:
+            raise UsageError(f"planar knee limits {self.knee} must lie inside [-pi, 0] (knee forward)")
+
+
+class PlanarLeg:
+    """Forward and inverse kinematics of a two-link leg with its hip at ``(hip_x, 0)``."""
+
+    __slots__ = ("hx", "femur", "tibia", "limits", "_ff_tt", "_2ft")
+
+    def __init__(self, hip_x: float, femur: float, tibia: float, limits: PlanarLimits = PlanarLimits()):
+        if femur <= 0 or tibia <= 0:
+            raise UsageError(f"leg segments must be positive: femur {femur}, tibia {tibia}")
+        self.hx, self.femur, self.tibia, self.limits = float(hip_x), float(femur), float(tibia), limits
+        self._ff_tt = femur * femur + tibia * tibia
+        self._2ft = 2 * femur * tibia
+
+    def fk(self, hip: float, knee: float) -> tuple[float, float]:
+        """Foot (the tibia's end) in the body plane for joint angles ``(hip, knee)``."""
+        a2 = hip + knee
+        return (self.hx + self.femur * math.cos(hip) + self.tibia * math.cos(a2),
+                self.femur * math.sin(hip) + self.tibia * math.sin(a2))
+
+    def ik(self, x: float, z: float) -> tuple[float, float, bool]:
+        """``(hip, knee, reachable)`` putting the tibia's end at ``(x, z)``; clamped when not reachable.
+
+        Out of reach the knee is clamped for the distance (straight, or folded to its limit) and
+        the hip keeps pointing at the target; outside a joint range the joint is clamped.
+        """
+        dx, dz = x - self.hx, z
+        d2 = dx * dx + dz * dz
+        ok = True
+        c = (d2 - self._ff_tt) / self._2ft  # cosine of the knee's flexion, law of cosines
+        if c > 1.0:
+            ok, c = c <= 1.0 + 1e-9, 1.0
+        elif c < -1.0:
+            ok, c = c >= -1.0 - 1e-9, -1.0
+        knee = -math.acos(c)
+        lo, hi = self.limits.knee
+        if knee < lo:
+            ok, knee = False, lo
+        elif knee > hi:
+            ok, knee = knee >= hi - 1e-9 and ok, hi
+        # Femur direction: towards the foot, turned by the angle the folded knee puts between them.
+        hip = math.atan2(dz, dx) - math.atan2(self.tibia * math.sin(knee), self.femur + self.tibia * math.cos(knee))
+        if hip > math.pi:
+            hip -= 2 * math.pi
+        elif hip < -math.pi:
+            hip += 2 * math.pi
+        lo, hi = self.limits.hip
+        if hip < lo:
+            ok, hip = False, lo
+        elif hip > hi:
+            ok, hip = False, hi
+        return hip, knee, ok
+
+
+class LegBodies:
+    """The pymunk bodies and constraints of one leg attached to ``body``.
+
+    Femur and tibia are thin rods (mass ``femur_mass``, ``tibia_mass``) joined by pivots at the hip
+    and the knee. Each joint is a position servo: a :class:`pymunk.GearJoint` whose phase is the
+    joint's target angle, an implicit constraint (stable at any stiffness) whose ``max_force`` is
+    the joint's torque limit and whose ``max_bias`` bounds how fast it corrects an error (rad/s).
+    Only the foot, a circle at the tibia's end, has a collision shape.
+    """
+
+    __slots__ = ("femur", "tibia", "foot", "hip_servo", "knee_servo", "leg")
+
+    def __init__(self, space: pymunk.Space, body: pymunk.Body, leg: PlanarLeg, joints: tuple[float, float], *,
+                 femur_mass: float, tibia_mass: float, torque: float, joint_speed: float, correction: float,
+                 shape_filter: pymunk.ShapeFilter, friction: float):
+        self.leg = leg
+        hip, knee = joints
+        a1, a2 = body.angle + hip, body.angle + hip + knee
+        hip_w = body.local_to_world((leg.hx, 0.0))
+        self.femur = _rod(femur_mass, leg.femur, hip_w, a1)
+        knee_w = hip_w + pymunk.Vec2d(leg.femur, 0).rotated(a1)
+        self.tibia = _rod(tibia_mass, leg.tibia, knee_w, a2)
+        self.foot = pymunk.Circle(self.tibia, FOOT_RADIUS, (leg.tibia, 0.0))
+        self.foot.friction = friction
+        self.foot.filter = shape_filter
+        self.foot.elasticity = 0.0
+        hip_pivot = pymunk.PivotJoint(body, self.femur, (leg.hx, 0.0), (0.0, 0.0))
+        knee_pivot = pymunk.PivotJoint(self.femur, self.tibia, (leg.femur, 0.0), (0.0, 0.0))
+        self.hip_servo = pymunk.GearJoint(body, self.femur, hip, 1.0)
+        self.knee_servo = pymunk.GearJoint(self.femur, self.tibia, knee, 1.0)
+        for servo in (self.hip_servo, self.knee_servo):
+            servo.max_force = torque
+            servo.max_bias = joint_speed
+            servo.error_bias = correction
+        for c in (hip_pivot, knee_pivot, self.hip_servo, self.knee_servo):
+            c.collide_bodies = False
+        space.add(self.femur, self.tibia, self.foot, hip_pivot, knee_pivot, self.hip_servo, self.knee_servo)
+
+    def set_targets(self, hip: float, knee: float) -> None:
+        self.hip_servo.phase = hip
+        self.knee_servo.phase = knee
+
+
+def _rod(mass: float, length: float, start: pymunk.Vec2d, angle: float) -> pymunk.Body:
+    """A rigid rod from ``start`` at ``angle``, its local x axis along it (local origin at ``start``)."""
+    moment = pymunk.moment_for_segment(mass, (-length / 2, 0), (length / 2, 0), 0.0)  # about its centre
+    body = pymunk.Body(mass, moment)
+    body.center_of_gravity = (length / 2, 0.0)
+    body.angle = angle  # before the position: pymunk turns a body about its centre of gravity
+    body.position = start
+    return body

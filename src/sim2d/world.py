@@ -1,0 +1,439 @@
+"""The pymunk world: a hexapod in the sagittal plane whose contacts, bumps, slips and tip-overs are physics.
+
+:class:`Sim2dWorld` implements :class:`hexnet.world.World`, so the executor drives it exactly as it
+drives :class:`hexnet.kinematics.KinematicWorld`.
+
+How six legs live in one plane
+------------------------------
+The plane is the robot's sagittal plane ``(x, z)``: x forward, z up, pitch the only rotation
+(positive nose down, as in :mod:`hexnet.world`; roll is always 0). Each leg is a two-link chain
+(:mod:`sim2d.legs`) pivoting at its hip's x on the body. Legs that share a lateral foot offset
+(the hexapod's left legs 0, 1, 2 at ``y = +tread/2``; right legs 3, 4, 5 at ``-tread/2``) share
+a **plane**: the ground profile of the terrain along that line (:mod:`sim2d.ground`). The planes
+are overlaid, and collision filtering makes a foot touch its own plane's ground only; legs never
+touch each other or the body. The sensors give each foot its lateral offset back, so foot
+positions are 3D and the shared predicates (the support polygon margin, the invariants) see the
+same robot as in the kinematic world. The body itself has no collision shape (the kinematic
+world ignores the belly too).
+
+Actuation
+---------
+Servo references are foot positions in the body frame (DESIGN section 7). Each substep, a
+leg's internal reference moves towards the commanded one at most ``foot_speed`` m/s (the
+command's per-leg limit, else ``default_foot_speed``); the planar IK turns it into hip and knee
+angles, which are the targets of two position servos (:class:`sim2d.legs.LegBodies`) with a
+torque limit. The commanded body speed is not applied to the body: the body moves because the
+supporting legs' references move back (``step_leg``) and their feet grip.
+
+Torque limit (the spec has no actuator section): by default each joint can hold
+``mass * g * (femur + tibia) / 2``, half the robot's weight at the leg's full horizontal
+reach (74 Nm for the shipped hexapod); pass ``torque`` to change it.
+
+Sensing
+-------
+All from physics after each step (the step's substeps at ``dt_inner``, default 1/240 s):
+
+* ``joints``: ``(hip, knee)`` from the link bodies' angles.
+* ``force``: the vertical ground reaction on the foot, the mean over the step of its contact
+  impulses (arbiters) divided by time; ``contact``: the foot touched the ground in the last
+  quarter of the step's substeps, or its sole is within :data:`CONTACT_GAP` of the ground.
+* ``bump``: a foot that was in the air at the end of the previous step touched the ground with
+  a peak contact force above ``bump_force`` (a vertical bump), or touched it through a contact
+  whose normal is closer to horizontal than vertical (a rock's side: a horizontal bump) with
+  that force.
+* ``at_limit``: the reference is out of the leg's reach or joint ranges.
+* ``clearance``: the sole's height above the ground straight below it (a segment query), 0 in
+  contact. ``margin``: :func:`hexnet.geometry.margin` of the CoG over the feet in contact.
+* ``tipped``: the body pitched beyond :data:`TIP_PITCH` or its centre came within
+  :data:`FALLEN_HEIGHT` of the ground: then the world stops moving (the run ends).
+
+Faults: :class:`sim2d.ground.Patch` gives low-friction ground (feet slide);
+:meth:`Sim2dWorld.crumble` sinks the ground under a foot (the foothold gave way: the foot drops
+into the pit and must seek the ground again); ``loose_rocks`` puts loose stones on the ground
+as dynamic bodies that feet stand on and can knock away.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import pymunk
+
+from hexnet.errors import UsageError
+from hexnet.geometry import margin
+from hexnet.kinematics import GRAVITY, natural_height
+from hexnet.spec.model import Geometry, GeometryKind
+from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3
+
+from sim2d.ground import FEET_CATEGORY, Ground, HeightField, Patch, plane_filter
+from sim2d.legs import FOOT_RADIUS, LegBodies, PlanarLeg, PlanarLimits
+
+__all__ = ["Sim2dWorld", "TIP_PITCH", "FALLEN_HEIGHT", "CONTACT_GAP", "DT_INNER", "Stone"]
+
+DT_INNER = 1.0 / 240.0
+"""s: the physics step (position servos are stable at it; see the module docstring)."""
+TIP_PITCH = 0.5
+"""rad (29 deg): a body pitched further than this has tipped over."""
+FALLEN_HEIGHT = 0.05
+"""m: a body centre this close to the ground (either plane, straight below it) has fallen."""
+CONTACT_GAP = 0.002
+"""m: a sole this close above the ground counts as touching it (no contact flicker at rest)."""
+_BODY_HEIGHT = 0.08  # m: thickness of the body box (its mass and moment; drawn, never collides)
+_LEG_MASS_SHARE = 0.02  # of the robot's mass, per link (femur and tibia): light legs, as on most walkers
+
+
+@dataclass(frozen=True, slots=True)
+class Stone:
+    """A loose stone: a dynamic box resting on the ground of ``plane`` at world ``x`` (m)."""
+
+    x: float
+    size: float
+    plane: int
+
+
+class Sim2dWorld:
+    """A planar pymunk hexapod on a terrain (see the module docstring for the model).
+
+    ``terrain`` is any object with ``height(x, y)``; its ``bounds`` (x_min, x_max, ...) if it has
+    them, else ``x_range``, set how far the ground is laid. The robot starts level at
+    ``start_x`` with every foot at its nominal position on the ground and the body centre
+    ``body_height`` (default :func:`hexnet.kinematics.natural_height`) above the mean foot
+    height, and is let settle for ``settle`` seconds (not counted in the world's time).
+
+    >>> from hexnet.terrain import make_terrain
+    >>> import hexnet
+    >>> geo = hexnet.load("spec/hexapod.yaml").robot.geometry               # doctest: +SKIP
+    >>> world = Sim2dWorld(geo, make_terrain("flat", size=(4.0, 2.0)))      # doctest: +SKIP
+    >>> world.step(0.05).legs[0].contact                                     # doctest: +SKIP
+    True
+    """
+
+    def __init__(self, geometry: Geometry, terrain: HeightField, *, start_x: float = 0.5,
+                 body_height: float | None = None, dt_inner: float = DT_INNER, bump_force: float = 40.0,
+                 default_foot_speed: float = 0.5, friction: float = 0.9, patches: Sequence[Patch] = (),
+                 torque: float | None = None, joint_speed: float = 8.0, limits: PlanarLimits | None = None,
+                 x_range: tuple[float, float] | None = None, loose_rocks: Sequence[Stone] = (),
+                 settle: float = 0.5, iterations: int = 30):
+        if geometry.kind is not GeometryKind.ARTICULATED or geometry.leg is None:
+            raise UsageError("the sim2d world models articulated legs (hip and knee); "
+                             f"this geometry is {geometry.kind.value}: use --world kinematic")
+        if dt_inner <= 0:
+            raise UsageError(f"dt_inner must be positive, not {dt_inner}")
+        if default_foot_speed <= 0:
+            raise UsageError(f"default_foot_speed must be positive, not {default_foot_speed}")
+        if friction < 0:
+            raise UsageError(f"friction must not be negative, not {friction}")
+        self.geometry, self.terrain = geometry, terrain
+        self.dt_inner = float(dt_inner)
+        self.bump_force = float(bump_force)
+        self.default_foot_speed = float(default_foot_speed)
+        n = self._n = len(geometry.hips)
+        leg_geo = geometry.leg
+        self.torque = (geometry.mass * GRAVITY * (leg_geo.femur + leg_geo.tibia) / 2) if torque is None else float(torque)
+        if self.torque <= 0:
+            raise UsageError(f"the joint torque limit must be positive, not {self.torque}")
+        # Planes: one per distinct lateral foot offset, in order of first appearance.
+        self.lateral = tuple(geometry.foot(leg)[1] for leg in range(n))
+        lines: list[float] = []
+        for y in self.lateral:
+            if not any(abs(y - v) < 1e-9 for v in lines):
+                lines.append(y)
+        self.plane_of = tuple(next(k for k, v in enumerate(lines) if abs(y - v) < 1e-9) for y in self.lateral)
+
+        space = self.space = pymunk.Space()
+        space.gravity = (0.0, -GRAVITY)
+        space.iterations = int(iterations)
+        space.collision_slop = 0.0005  # the default 0.1 is in the caller's units: 10 cm here
+        if x_range is None:
+            bounds = getattr(terrain, "bounds", None)
+            if bounds is None:
+                raise UsageError("a terrain without bounds needs x_range=(x_min, x_max)")
+            x_range = (min(bounds[0], start_x) - 2.0, bounds[1] + 2.0)
+        self.ground = Ground(space, terrain, lines, x_range, friction=friction, patches=patches)
+
+        # Start pose: level, feet on the ground at their nominal x, body natural_height above them.
+        height = natural_height(geometry) if body_height is None else float(body_height)
+        feet_x = [start_x + geometry.foot(leg)[0] for leg in range(n)]
+        feet_z = [self.ground.height(self.plane_of[leg], feet_x[leg]) for leg in range(n)]
+        z0 = sum(feet_z) / n + height
+        link_mass = geometry.mass * _LEG_MASS_SHARE
+        body_mass = geometry.mass - 2 * n * link_mass
+        length = geometry.body_length
+        body = self.body = pymunk.Body(body_mass, pymunk.moment_for_box(body_mass, (length, _BODY_HEIGHT)))
+        body.center_of_gravity = (geometry.cog[0], 0.0)
+        body.position = (start_x, z0)
+        space.add(body)
+        lim = limits or PlanarLimits()
+        self.kin = tuple(PlanarLeg(geometry.hips[leg][0], leg_geo.femur, leg_geo.tibia, lim) for leg in range(n))
+        # Servo error correction, as pymunk wants it: the fraction of an error left after one
+        # second. Removing 20 % per substep meets a reference within a control tick (7 % left
+        # after 12 substeps) without the jitter stronger settings give; the solver needs its 30
+        # iterations for a body on six stiff legs to come to rest.
+        correction = (1.0 - 0.2) ** (1.0 / self.dt_inner)
+        self.legs_bodies: list[LegBodies] = []
+        self._refs: list[list[float]] = []
+        for leg in range(n):
+            sole = (geometry.foot(leg)[0], feet_z[leg] - z0)
+            hip, knee, ok = self.kin[leg].ik(sole[0], sole[1] + FOOT_RADIUS)
+            if not ok:
+                raise UsageError(f"leg {leg} cannot reach the ground {height:.3f} m below the body at the start")
+            self.legs_bodies.append(LegBodies(space, body, self.kin[leg], (hip, knee), femur_mass=link_mass,
+                                              tibia_mass=link_mass, torque=self.torque, joint_speed=joint_speed,
+                                              correction=correction, shape_filter=plane_filter(self.plane_of[leg]),
+                                              friction=friction))
+            self._refs.append([sole[0], sole[1]])
+        self.stones: list[pymunk.Body] = []
+        for stone in loose_rocks:
+            self._add_stone(stone)
+        self._targets: list[tuple[float, float]] = [tuple(r) for r in self._refs]  # type: ignore[misc]
+        self._speeds = [self.default_foot_speed] * n
+        self._reach = [True] * n
+        self._time = 0.0
+        self._tipped = False
+        self._was_contact = [True] * n
+        self._force = [0.0] * n
+        self._contact = [True] * n
+        self._bump = [False] * n
+        self.observers: list[Callable[[Sim2dWorld], None]] = []
+        """Called after every :meth:`step` (the live view and the video recorder)."""
+        self._touch_window = 0
+        if settle > 0:
+            for _ in range(max(1, round(settle / self.dt_inner))):
+                self._substep(self.dt_inner, [], [], [], [], [])
+            # References start where the settled feet are, so an idle world stays put.
+            for leg in range(n):
+                self._refs[leg] = list(self._sole_body(leg))
+            self._targets = [tuple(r) for r in self._refs]  # type: ignore[misc]
+        self._sensors = self._build(*self._sample(1))
+
+    # -- the World protocol ----------------------------------------------------------------------
+    @property
+    def legs(self) -> int:
+        return self._n
+
+    def sense(self) -> Sensors:
+        """The sensors now, without advancing time."""
+        return self._sensors
+
+    def command(self, command: Command) -> None:
+        """Set foot targets (body frame; y is ignored: it is the leg's plane) and the foot speed limits."""
+        feet = command.feet
+        n = self._n
+        if len(feet) != n:
+            raise UsageError(f"the command has {len(feet)} foot targets for {n} legs")
+        targets = []
+        for leg, f in enumerate(feet):
+            x, z = float(f[0]), float(f[2])
+            if not (math.isfinite(x) and math.isfinite(z)):
+                raise UsageError(f"foot target of leg {leg} is not finite: {f}")
+            targets.append((x, z))
+        self._targets = targets
+        speeds = command.foot_speed
+        if speeds:
+            if len(speeds) != n:
+                raise UsageError(f"the command has {len(speeds)} foot speeds for {n} legs")
+            self._speeds = [float(v) if v > 0 else 0.0 for v in speeds]
+        else:
+            self._speeds = [self.default_foot_speed] * n
+        for leg, (x, z) in enumerate(targets):
+            self._reach[leg] = self.kin[leg].ik(x, z + FOOT_RADIUS)[2]
+
+    def step(self, dt: float) -> Sensors:
+        """Advance by ``dt`` seconds in substeps of at most ``dt_inner`` and return the new sensors."""
+        if dt < 0:
+            raise UsageError(f"dt must not be negative, not {dt}")
+        n = self._n
+        parts = max(1, math.ceil(dt / self.dt_inner - 1e-9)) if dt > 0 else 0
+        if self._tipped or parts == 0:
+            self._time += dt
+            self._sensors = self._build(*self._sample(1))
+            return self._sensors
+        h = dt / parts
+        impulse_z = [0.0] * n
+        peak = [0.0] * n
+        side = [False] * n
+        touched = [0] * n
+        tail = max(1, parts // 4)
+        # A guarded landing: a foot that was in the air and touches down stops descending where it
+        # met the ground for the rest of the step (a real leg's touchdown switch does the same), so
+        # a reference a tick's travel below the surface does not lever the other feet off it.
+        floor: list[float | None] = [None] * n
+        landing = [not c for c in self._was_contact]
+        for k in range(parts):
+            self._advance_refs(h, floor)
+            self._substep(h, impulse_z, peak, side, touched, [k >= parts - tail])
+            for i in range(n):
+                if landing[i] and floor[i] is None and self._touching(i):
+                    floor[i] = self._sole_body(i)[1]
+        self._time += dt
+        force = [iz / dt for iz in impulse_z]
+        self._sensors = self._build(force, peak, side, touched)
+        for observe in self.observers:
+            observe(self)
+        return self._sensors
+
+    # -- faults ------------------------------------------------------------------------------------
+    def crumble(self, leg: int, depth: float = 0.03, half_width: float = 0.05) -> bool:
+        """The foothold under a foot in contact gives way: the ground there sinks ``depth`` metres.
+
+        The ground of the leg's plane within ``half_width`` of the foot drops (a pit with upright
+        walls); physics does the rest: the foot falls in and loses contact, and the leg's contact
+        behavior must seek the ground again. Returns False (and does nothing) when the foot is
+        not in contact or the robot has tipped.
+        """
+        if not 0 <= leg < self._n:
+            raise UsageError(f"no leg {leg} on a {self._n}-legged robot")
+        if self._tipped or not self._sensors.legs[leg].contact:
+            return False
+        x = self._sensors.legs[leg].foot_world[0]
+        self.ground.sink(self.plane_of[leg], x, half_width, depth)
+        return True
+
+    def _add_stone(self, stone: Stone) -> None:
+        if not 0 <= stone.plane < len(self.ground.lines) or stone.size <= 0:
+            raise UsageError(f"a loose stone needs a plane of this robot and a positive size: {stone}")
+        mass = 2500.0 * stone.size ** 2 * 0.3  # a rock-dense slab 0.3 m deep across the track
+        b = pymunk.Body(mass, pymunk.moment_for_box(mass, (stone.size, stone.size)))
+        b.position = (stone.x, self.ground.height(stone.plane, stone.x) + stone.size / 2 + 1e-4)
+        shape = pymunk.Poly.create_box(b, (stone.size, stone.size), 0.002)
+        shape.friction = self.ground.friction
+        shape.filter = pymunk.ShapeFilter(categories=1 << stone.plane, mask=(1 << stone.plane) | FEET_CATEGORY)
+        self.space.add(b, shape)
+        self.stones.append(b)
+
+    # -- state queries -----------------------------------------------------------------------------
+    @property
+    def tipped(self) -> bool:
+        return self._tipped
+
+    @property
+    def time(self) -> float:
+        return self._time
+
+    def pitch(self) -> float:
+        """Body pitch (rad), positive nose down."""
+        return -self.body.angle
+
+    # -- internals ---------------------------------------------------------------------------------
+    def _advance_refs(self, h: float, floor: list[float | None]) -> None:
+        """Move each internal reference towards its target by at most its foot speed, and servo to it.
+
+        ``floor``: per leg, the body-frame z below which a landed foot's reference does not go.
+        """
+        s, c = math.sin(self.body.angle), math.cos(self.body.angle)
+        for leg in range(self._n):
+            ref = self._refs[leg]
+            tx, tz = self._targets[leg]
+            if floor[leg] is not None and tz < floor[leg]:
+                tz = floor[leg]
+            dx, dz = tx - ref[0], tz - ref[1]
+            d = math.hypot(dx, dz)
+            step = self._speeds[leg] * h
+            if d > step:
+                ref[0] += dx * step / d
+                ref[1] += dz * step / d
+            else:
+                ref[0], ref[1] = tx, tz
+            # The sole is the circle's lowest point in the world: the circle's centre is FOOT_RADIUS
+            # above it along world z, which the body frame sees rotated by -angle.
+            hip, knee, _ok = self.kin[leg].ik(ref[0] + FOOT_RADIUS * s, ref[1] + FOOT_RADIUS * c)
+            self.legs_bodies[leg].set_targets(hip, knee)
+
+    def _substep(self, h: float, impulse_z: list[float], peak: list[float], side: list[bool], touched: list[int],
+                 tail: list[bool]) -> None:
+        self.space.step(h)
+        if not impulse_z:
+            return
+        inv_h = 1.0 / h
+        count = tail[0]
+        for leg, lb in enumerate(self.legs_bodies):
+            acc = [0.0, 0.0, False, False]
+
+            def visit(arb: pymunk.Arbiter, acc=acc) -> None:
+                j = arb.total_impulse
+                acc[0] += abs(j.y)
+                acc[1] = max(acc[1], math.hypot(j.x, j.y))
+                n = arb.normal
+                if abs(n.x) > abs(n.y):
+                    acc[2] = True
+                acc[3] = True
+
+            lb.tibia.each_arbiter(visit)
+            if acc[3]:
+                impulse_z[leg] += acc[0]
+                f = acc[1] * inv_h
+                if f > peak[leg]:
+                    peak[leg] = f
+                if acc[2] and f > self.bump_force:
+                    side[leg] = True
+                if count:
+                    touched[leg] += 1
+
+    def _touching(self, leg: int) -> bool:
+        """The foot has a contact with the ground now (an arbiter with contact points)."""
+        found = []
+        self.legs_bodies[leg].tibia.each_arbiter(lambda arb: found.append(1))
+        return bool(found)
+
+    def _sole_world(self, leg: int) -> tuple[float, float]:
+        lb = self.legs_bodies[leg]
+        p = lb.tibia.local_to_world((lb.leg.tibia, 0.0))
+        return p.x, p.y - FOOT_RADIUS
+
+    def _sole_body(self, leg: int) -> tuple[float, float]:
+        wx, wz = self._sole_world(leg)
+        local = self.body.world_to_local((wx, wz))
+        return local.x, local.y
+
+    def _sample(self, _parts: int):
+        """Sensor inputs when no physics step ran (construction, a tipped robot)."""
+        n = self._n
+        return [self._force[i] if self._contact[i] else 0.0 for i in range(n)], [0.0] * n, [False] * n, \
+            [1 if self._contact[i] else 0 for i in range(n)]
+
+    def _ground_below(self, leg: int, x: float, z: float) -> float:
+        """Height of the ground of the leg's plane straight below (x, z), stones included."""
+        plane = self.plane_of[leg]
+        hit = self.space.segment_query_first((x, z + 0.01), (x, z - 5.0), 0.0,
+                                             pymunk.ShapeFilter(mask=1 << plane))
+        return hit.point.y if hit is not None else self.ground.height(plane, x)
+
+    def _build(self, force: list[float], peak: list[float], side: list[bool], touched: list[int]) -> Sensors:
+        n = self._n
+        body = self.body
+        angle = body.angle
+        pos = body.position
+        legs: list[LegSensors] = []
+        contacts = []
+        for i in range(n):
+            lb = self.legs_bodies[i]
+            wx, wz = self._sole_world(i)
+            bx, bz = self._sole_body(i)
+            below = self._ground_below(i, wx, wz)
+            gap = max(0.0, wz - below)
+            contact = touched[i] > 0 or gap <= CONTACT_GAP
+            bump = contact and peak[i] > self.bump_force and (not self._was_contact[i] or side[i])
+            hip, knee = lb.femur.angle - angle, lb.tibia.angle - lb.femur.angle
+            lo_h, hi_h = lb.leg.limits.hip
+            lo_k, hi_k = lb.leg.limits.knee
+            at_limit = not self._reach[i] or not (lo_h <= hip <= hi_h and lo_k <= knee <= hi_k)
+            y = self.lateral[i]
+            legs.append(LegSensors((hip, knee), (bx, y, bz), (wx, y, wz), force[i] if contact else 0.0, contact,
+                                   bump, at_limit, 0.0 if contact else gap))
+            contacts.append(contact)
+            self._contact[i] = contact
+            self._force[i] = force[i]
+            self._bump[i] = bump
+        self._was_contact = contacts
+        cog = body.local_to_world(body.center_of_gravity)
+        loaded = [(legs[i].foot_world[0], legs[i].foot_world[1]) for i in range(n) if contacts[i]]
+        m = margin((cog.x, self.geometry.cog[1]), loaded) if loaded else -math.inf
+        pitch = -angle
+        if not self._tipped:
+            ground = max(self.ground.height(p, pos.x) for p in range(len(self.ground.lines)))
+            if abs(pitch) > TIP_PITCH or pos.y - ground < FALLEN_HEIGHT:
+                self._tipped = True
+        return Sensors(self._time, tuple(legs), BodySensors((pos.x, 0.0, pos.y), 0.0, pitch, m, self._tipped))
