@@ -12,7 +12,7 @@ from typing import Iterable, Sequence
 
 from hexnet.spec.model import Geometry, GeometryKind
 
-__all__ = ["convex_hull", "margin", "support_margin", "envelope_margin"]
+__all__ = ["convex_hull", "margin", "hull_margin", "support_margin", "envelope_margin"]
 
 Point = tuple[float, float]
 
@@ -57,7 +57,12 @@ def margin(point: Point, feet: Sequence[Point]) -> float:
     >>> margin((2.0, 0.0), [(1, 1), (-1, 1), (-1, -1), (1, -1)])
     -1.0
     """
-    hull = convex_hull(feet)
+    return hull_margin(point, convex_hull(feet))
+
+
+def hull_margin(point: Point, hull: Sequence[Point]) -> float:
+    """:func:`margin` of ``point`` over a hull :func:`convex_hull` returned (a world whose feet stay put
+    while the body moves computes the hull once)."""
     if not hull:
         return -math.inf
     if len(hull) == 1:
@@ -66,11 +71,20 @@ def margin(point: Point, feet: Sequence[Point]) -> float:
         return -_segment_distance(point, hull[0], hull[1])
     inside = True
     best = math.inf
-    for a, b in zip(hull, hull[1:] + hull[:1]):
-        cross = (b[0] - a[0]) * (point[1] - a[1]) - (b[1] - a[1]) * (point[0] - a[0])
-        if cross < 0:
+    px, py = point
+    hypot = math.hypot
+    a = hull[-1]
+    for b in hull:  # every edge, the closing one first: the minimum and the sign do not depend on order
+        ax, ay = a
+        dx, dy = b[0] - ax, b[1] - ay
+        if dx * (py - ay) - dy * (px - ax) < 0:
             inside = False
-        best = min(best, _segment_distance(point, a, b))
+        length2 = dx * dx + dy * dy
+        t = 0.0 if length2 == 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / length2))
+        d = hypot(px - ax - t * dx, py - ay - t * dy)
+        if d < best:
+            best = d
+        a = b
     return best if inside else -best
 
 

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from typing import Protocol, Sequence
 
 from hexnet.errors import UsageError
-from hexnet.geometry import margin
+from hexnet.geometry import convex_hull, hull_margin
 from hexnet.spec.model import Geometry, GeometryKind, LegGeometry
 from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3
 
@@ -50,6 +50,7 @@ _CONTACT_EPS = 1e-4  # m: a foot this close above the surface touches it (and pl
 _PLANT_EPS = 1e-4  # m: a foot in contact plants when its target is at most this far above the surface
 _TOL = 1e-9  # rad or m: how far outside a limit still counts as inside (rounding)
 _HALF_PI = math.pi / 2
+_atan2, _hypot, _cos, _sin, _acos = math.atan2, math.hypot, math.cos, math.sin, math.acos
 
 
 class HeightField(Protocol):
@@ -99,7 +100,7 @@ class ArticulatedLeg:
     """
 
     __slots__ = ("hx", "hy", "side", "coxa", "femur", "tibia", "limits", "_ylo", "_yhi", "_hlo", "_hhi",
-                 "_klo", "_khi", "_ff_tt", "_2ft")
+                 "_klo", "_khi", "_ff_tt", "_2ft", "_tol")
 
     def __init__(self, hip: tuple[float, float], leg: LegGeometry, limits: JointLimits = JointLimits()):
         self.hx, self.hy = float(hip[0]), float(hip[1])
@@ -114,6 +115,9 @@ class ArticulatedLeg:
         f, t = self.femur, self.tibia
         self._ff_tt = f * f + t * t
         self._2ft = 2 * f * t
+        # The limits widened by the rounding tolerance: (yaw lo, yaw hi, knee lo, knee hi, hip lo, hip hi).
+        self._tol = (self._ylo - _TOL, self._yhi + _TOL, self._klo - _TOL, self._khi + _TOL, self._hlo - _TOL,
+                     self._hhi + _TOL)
 
     def fk(self, joints: Sequence[float]) -> Vec3:
         """The foot position (body frame) for joint angles ``(yaw, hip, knee)``."""
@@ -135,20 +139,21 @@ class ArticulatedLeg:
         dy = foot[1] - self.hy
         z = foot[2]
         ok = True
+        ylo_t, yhi_t, klo_t, khi_t, hlo_t, hhi_t = self._tol
         # Yaw: the outward direction (-s sin q1, s cos q1) points at (dx, dy); a foot tucked behind
         # the yaw axis (towards the body) is the same plane with a negative radius.
-        q1 = math.atan2(-s * dx, s * dy)
-        r = math.hypot(dx, dy)
+        q1 = _atan2(-s * dx, s * dy)
+        r = _hypot(dx, dy)
         if q1 > _HALF_PI:
             q1 -= math.pi
             r = -r
         elif q1 < -_HALF_PI:
             q1 += math.pi
             r = -r
-        if q1 < self._ylo - _TOL or q1 > self._yhi + _TOL:
+        if q1 < ylo_t or q1 > yhi_t:
             ok = False
             q1 = self._ylo if q1 < self._ylo else self._yhi
-            r = s * (dy * math.cos(q1) - dx * math.sin(q1))  # the target projected on the clamped plane
+            r = s * (dy * _cos(q1) - dx * _sin(q1))  # the target projected on the clamped plane
         # Knee from the hip-to-foot distance in the leg plane (law of cosines).
         u = r - self.coxa
         d2 = u * u + z * z
@@ -161,25 +166,25 @@ class ArticulatedLeg:
             if c3 < -1.0 - _TOL:
                 ok = False
             c3 = -1.0
-        q3 = math.acos(c3)
+        q3 = _acos(c3)
         if q3 < self._klo:
-            if q3 < self._klo - _TOL:
+            if q3 < klo_t:
                 ok = False
             q3 = self._klo
         elif q3 > self._khi:
-            if q3 > self._khi + _TOL:
+            if q3 > khi_t:
                 ok = False
             q3 = self._khi
         # Hip pitch: the direction to the foot plus the knee's angular offset.
-        q2 = math.atan2(z, u) + math.atan2(self.tibia * math.sin(q3), self.femur + self.tibia * math.cos(q3))
+        q2 = _atan2(z, u) + _atan2(self.tibia * _sin(q3), self.femur + self.tibia * _cos(q3))
         if q2 > math.pi:
             q2 -= 2 * math.pi
         if q2 < self._hlo:
-            if q2 < self._hlo - _TOL:
+            if q2 < hlo_t:
                 ok = False
             q2 = self._hlo
         elif q2 > self._hhi:
-            if q2 > self._hhi + _TOL:
+            if q2 > hhi_t:
                 ok = False
             q2 = self._hhi
         return (q1, q2, q3), ok
@@ -424,6 +429,8 @@ class KinematicWorld:
         self._bump = [False] * n
         self._limit = [False] * n
         self._statics_key: tuple | None = None  # (cog xy, planted feet xy) of the cached margin and shares
+        self._hull_feet: tuple | None = None  # planted feet xy of the cached support polygon
+        self._hull: list = []
         self._margin = 0.0
         self._shares: list[float] = []
         self._fit_key: tuple | None = None  # inputs of the last posture fit that left the pose as it is
@@ -529,14 +536,21 @@ class KinematicWorld:
         return (self._x + r00 * cx + r01 * cy, self._y + r11 * cy)
 
     def _statics(self) -> float:
-        """Margin and weight shares of the planted feet in the current pose (cached on their inputs)."""
+        """Margin and weight shares of the planted feet in the current pose (cached on their inputs).
+
+        The support polygon is cached on the feet alone: planted feet stay put while the body moves.
+        """
         fx, fy, planted = self._fx, self._fy, self._planted
         feet = tuple([(fx[i], fy[i]) for i in range(self._n) if planted[i]])
-        cog = self._cog_xy()
+        r = self._r
+        cx, cy = self._cog
+        cog = (self._x + r[0] * cx + r[1] * cy, self._y + r[3] * cy)  # _cog_xy, inlined
         key = (cog, feet)
         if key != self._statics_key:
             self._statics_key = key
-            self._margin = margin(cog, feet) if feet else -math.inf
+            if feet != self._hull_feet:
+                self._hull_feet, self._hull = feet, convex_hull(feet)
+            self._margin = hull_margin(cog, self._hull) if feet else -math.inf
             self._shares = []
         return self._margin
 
@@ -652,13 +666,22 @@ class KinematicWorld:
                 self._limit[i] = True
             return
         x0 = self._x
-        self._x = x0 + d
+        self._x = X = x0 + d
         blocked = []
         trial = []
+        r00, r01, r02, r11, r12, r20, r21, r22 = self._r
+        Y, Z = self._y, self._z
+        fx, fy, fz, jcache, solvers, reach = self._fx, self._fy, self._fz, self._jcache, self._solvers, self._reach
         for i in support:
-            fb = self._to_body(self._fx[i], self._fy[i], self._fz[i])
-            joints, ok = self._ik_cached(i, fb)
-            if not ok and self._reach[i]:
+            dx, dy, dz = fx[i] - X, fy[i] - Y, fz[i] - Z  # _to_body and _ik_cached, inlined
+            fb = (r00 * dx + r20 * dz, r01 * dx + r11 * dy + r21 * dz, r02 * dx + r12 * dy + r22 * dz)
+            c = jcache[i]
+            if c is not None and c[0] == fb:
+                joints, ok = c[1], c[2]
+            else:
+                joints, ok = solvers[i].ik(fb)
+                jcache[i] = (fb, joints, ok)
+            if not ok and reach[i]:
                 blocked.append(i)
             trial.append((i, fb, joints, ok))
         if blocked:
@@ -817,15 +840,17 @@ class KinematicWorld:
         full = len(support) >= 3
         rows = []
         inv = None
+        feet = [(i, fx[i] - X, fy[i] - Y, fz[i], targets[i][2]) for i in support]
+        cos, sin = math.cos, math.sin
         for it in range(4):
             if it:
-                cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+                cr, sr, cp, sp = cos(roll), sin(roll), cos(pitch), sin(pitch)
             a11 = a12 = a13 = a22 = a23 = a33 = b1 = b2 = b3 = 0.0
             spcr, cpcr, cpsr, spsr = sp * cr, cp * cr, cp * sr, sp * sr
             rows = []
-            for i in support:
-                dx, dy, dz = fx[i] - X, fy[i] - Y, fz[i] - Z
-                f = spcr * dx - sr * dy + cpcr * dz - targets[i][2]  # body-frame z minus its target
+            for i, dx, dy, z, tz in feet:
+                dz = z - Z
+                f = spcr * dx - sr * dy + cpcr * dz - tz  # body-frame z minus its target
                 jz = -cpcr
                 jr = -spsr * dx - cr * dy - cpsr * dz
                 jp = cpcr * dx - spcr * dz
