@@ -21,10 +21,20 @@ import pymunk
 
 from hexnet.errors import UsageError
 
-__all__ = ["PlanarLimits", "PlanarLeg", "LegBodies", "FOOT_RADIUS"]
+__all__ = ["PlanarLimits", "PlanarLeg", "LegBodies", "FOOT_RADIUS", "PAD_STIFFNESS", "PAD_TRAVEL"]
 
 FOOT_RADIUS = 0.02
 """m: radius of the foot's collision circle."""
+PAD_MASS = 0.2
+"""kg: the sprung foot pad (its spring's period stays over four physics steps at 1/240 s)."""
+PAD_STIFFNESS = 12000.0
+"""N/m: a foot carrying a sixth of the shipped hexapod's weight (50 N) compresses its pad 4 mm."""
+PAD_DAMPING = 60.0
+"""N s/m: about 0.6 of critical damping for the pad."""
+PAD_TRAVEL = 0.03
+"""m: how far the pad can be pushed in before it bottoms out on the tibia."""
+PAD_PRELOAD = 0.001
+"""m: the spring holds the unloaded pad against its stop with 12 N."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -34,10 +44,10 @@ class PlanarLimits:
 
     The knee reaches -3.0 rad (172 deg) so a foot 0.20 m below the hip can lift 0.12 m on the
     shipped hexapod's 0.22 m femur and 0.28 m tibia; the hip spans from pointing well backwards
-    down to slightly above the horizontal.
+    to nearly straight up (a leg folded to lift its foot high raises its femur that far).
     """
 
-    hip: tuple[float, float] = (-2.9, 0.9)
+    hip: tuple[float, float] = (-2.9, 1.7)
     knee: tuple[float, float] = (-3.0, -0.08)
 
     def __post_init__(self) -> None:
@@ -108,10 +118,18 @@ class LegBodies:
     and the knee. Each joint is a position servo: a :class:`pymunk.GearJoint` whose phase is the
     joint's target angle, an implicit constraint (stable at any stiffness) whose ``max_force`` is
     the joint's torque limit and whose ``max_bias`` bounds how fast it corrects an error (rad/s).
-    Only the foot, a circle at the tibia's end, has a collision shape.
+
+    The foot is a sprung pad: a non-rotating body with the collision circle, sliding
+    :data:`PAD_TRAVEL` along the tibia's axis on a groove and pushed out to the tibia's end by a
+    damped spring (:data:`PAD_STIFFNESS`). Six rigid position-servoed legs on the ground are
+    statically indeterminate: without it the whole weight sits on whichever feet are a
+    millimetre longer, and a foot carrying nothing loses contact at the slightest sway. The pad
+    shares the load as its compression (a few millimetres), as compliant feet do on real walkers.
+    The foot the sensors report is the tibia's end (the pad uncompressed), so a reference set to
+    where the foot is keeps the pad's load.
     """
 
-    __slots__ = ("femur", "tibia", "foot", "hip_servo", "knee_servo", "leg")
+    __slots__ = ("femur", "tibia", "pad", "foot", "hip_servo", "knee_servo", "leg")
 
     def __init__(self, space: pymunk.Space, body: pymunk.Body, leg: PlanarLeg, joints: tuple[float, float], *,
                  femur_mass: float, tibia_mass: float, torque: float, joint_speed: float, correction: float,
@@ -123,21 +141,31 @@ class LegBodies:
         self.femur = _rod(femur_mass, leg.femur, hip_w, a1)
         knee_w = hip_w + pymunk.Vec2d(leg.femur, 0).rotated(a1)
         self.tibia = _rod(tibia_mass, leg.tibia, knee_w, a2)
-        self.foot = pymunk.Circle(self.tibia, FOOT_RADIUS, (leg.tibia, 0.0))
+        self.pad = pymunk.Body(PAD_MASS, math.inf)  # the pad slides, it does not roll
+        self.pad.position = self.tibia.local_to_world((leg.tibia, 0.0))
+        self.foot = pymunk.Circle(self.pad, FOOT_RADIUS)
         self.foot.friction = friction
         self.foot.filter = shape_filter
         self.foot.elasticity = 0.0
         hip_pivot = pymunk.PivotJoint(body, self.femur, (leg.hx, 0.0), (0.0, 0.0))
         knee_pivot = pymunk.PivotJoint(self.femur, self.tibia, (leg.femur, 0.0), (0.0, 0.0))
+        groove = pymunk.GrooveJoint(self.tibia, self.pad, (leg.tibia - PAD_TRAVEL, 0.0), (leg.tibia, 0.0), (0.0, 0.0))
+        spring = pymunk.DampedSpring(self.tibia, self.pad, (leg.tibia - 0.1, 0.0), (0.0, 0.0), 0.1 + PAD_PRELOAD,
+                                     PAD_STIFFNESS, PAD_DAMPING)
         self.hip_servo = pymunk.GearJoint(body, self.femur, hip, 1.0)
         self.knee_servo = pymunk.GearJoint(self.femur, self.tibia, knee, 1.0)
         for servo in (self.hip_servo, self.knee_servo):
             servo.max_force = torque
             servo.max_bias = joint_speed
             servo.error_bias = correction
-        for c in (hip_pivot, knee_pivot, self.hip_servo, self.knee_servo):
+        joints = (hip_pivot, knee_pivot, self.hip_servo, self.knee_servo, groove, spring)
+        for c in joints:
             c.collide_bodies = False
-        space.add(self.femur, self.tibia, self.foot, hip_pivot, knee_pivot, self.hip_servo, self.knee_servo)
+        space.add(self.femur, self.tibia, self.pad, self.foot, *joints)
+
+    def compression(self) -> float:
+        """How far the pad is pushed in from the tibia's end (m)."""
+        return self.leg.tibia - self.tibia.world_to_local(self.pad.position).x
 
     def set_targets(self, hip: float, knee: float) -> None:
         self.hip_servo.phase = hip

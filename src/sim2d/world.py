@@ -71,7 +71,7 @@ from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3
 from sim2d.ground import FEET_CATEGORY, Ground, HeightField, Patch, plane_filter
 from sim2d.legs import FOOT_RADIUS, LegBodies, PlanarLeg, PlanarLimits
 
-__all__ = ["Sim2dWorld", "TIP_PITCH", "FALLEN_HEIGHT", "CONTACT_GAP", "DT_INNER", "Stone"]
+__all__ = ["Sim2dWorld", "STILL_SPEED", "TIP_PITCH", "FALLEN_HEIGHT", "CONTACT_GAP", "DT_INNER", "Stone"]
 
 DT_INNER = 1.0 / 240.0
 """s: the physics step (position servos are stable at it; see the module docstring)."""
@@ -81,6 +81,10 @@ FALLEN_HEIGHT = 0.05
 """m: a body centre this close to the ground (either plane, straight below it) has fallen."""
 CONTACT_GAP = 0.002
 """m: a sole this close above the ground counts as touching it (no contact flicker at rest)."""
+TOUCH_PRESS = 0.004
+"""m: how far a guarded foot presses its pad in where it touched down (about 50 N)."""
+RELEASE_GAP = 0.005
+"""m: a foot in contact loses it only when its sole is this far above the ground (or it was in the air)."""
 _BODY_HEIGHT = 0.08  # m: thickness of the body box (its mass and moment; drawn, never collides)
 _LEG_MASS_SHARE = 0.02  # of the robot's mass, per link (femur and tibia): light legs, as on most walkers
 
@@ -92,6 +96,10 @@ class Stone:
     x: float
     size: float
     plane: int
+
+
+STILL_SPEED = 0.004
+"""m/s: a body slower than this has stopped (a fifth of the shipped spec's body speed; it sways)."""
 
 
 class Sim2dWorld:
@@ -110,6 +118,9 @@ class Sim2dWorld:
     >>> world.step(0.05).legs[0].contact                                     # doctest: +SKIP
     True
     """
+
+    still_speed = STILL_SPEED
+    """Read by :func:`hexnet.run.simulate`'s reflex timing: below this speed the body has stopped."""
 
     def __init__(self, geometry: Geometry, terrain: HeightField, *, start_x: float = 0.5,
                  body_height: float | None = None, dt_inner: float = DT_INNER, bump_force: float = 40.0,
@@ -153,6 +164,7 @@ class Sim2dWorld:
                 raise UsageError("a terrain without bounds needs x_range=(x_min, x_max)")
             x_range = (min(bounds[0], start_x) - 2.0, bounds[1] + 2.0)
         self.ground = Ground(space, terrain, lines, x_range, friction=friction, patches=patches)
+        self._plane_filters = [pymunk.ShapeFilter(mask=1 << p) for p in range(len(lines))]  # queries: one plane
 
         # Start pose: level, feet on the ground at their nominal x, body natural_height above them.
         height = natural_height(geometry) if body_height is None else float(body_height)
@@ -257,17 +269,20 @@ class Sim2dWorld:
         side = [False] * n
         touched = [0] * n
         tail = max(1, parts // 4)
-        # A guarded landing: a foot that was in the air and touches down stops descending where it
-        # met the ground for the rest of the step (a real leg's touchdown switch does the same), so
-        # a reference a tick's travel below the surface does not lever the other feet off it.
-        floor: list[float | None] = [None] * n
-        landing = [not c for c in self._was_contact]
+        # Guarded moves: a foot that was in the air and touches something stops where it met it
+        # (pressed TOUCH_PRESS into its pad, so a placed foot takes a share of the load) for the
+        # rest of the step, as a real leg's touch sensing does: a reference a tick's travel inside
+        # a rock or below the ground does not lever the other feet off theirs. The network sees
+        # the contact (and a bump) at the end of the step and decides.
+        held: list[tuple[float, float] | None] = [None] * n
+        airborne = [not c for c in self._was_contact]
         for k in range(parts):
-            self._advance_refs(h, floor)
+            self._advance_refs(h, held)
             self._substep(h, impulse_z, peak, side, touched, [k >= parts - tail])
             for i in range(n):
-                if landing[i] and floor[i] is None and self._touching(i):
-                    floor[i] = self._sole_body(i)[1]
+                if airborne[i] and held[i] is None and self._touching(i):
+                    bx, bz = self._sole_body(i)
+                    held[i] = (bx, bz - TOUCH_PRESS)
         self._time += dt
         force = [iz / dt for iz in impulse_z]
         self._sensors = self._build(force, peak, side, touched)
@@ -318,17 +333,16 @@ class Sim2dWorld:
         return -self.body.angle
 
     # -- internals ---------------------------------------------------------------------------------
-    def _advance_refs(self, h: float, floor: list[float | None]) -> None:
+    def _advance_refs(self, h: float, held: list[tuple[float, float] | None]) -> None:
         """Move each internal reference towards its target by at most its foot speed, and servo to it.
 
-        ``floor``: per leg, the body-frame z below which a landed foot's reference does not go.
+        ``held``: per leg, where a guarded foot stopped (body frame), or None.
         """
         s, c = math.sin(self.body.angle), math.cos(self.body.angle)
         for leg in range(self._n):
             ref = self._refs[leg]
-            tx, tz = self._targets[leg]
-            if floor[leg] is not None and tz < floor[leg]:
-                tz = floor[leg]
+            stop = held[leg]
+            tx, tz = self._targets[leg] if stop is None else stop
             dx, dz = tx - ref[0], tz - ref[1]
             d = math.hypot(dx, dz)
             step = self._speeds[leg] * h
@@ -361,7 +375,7 @@ class Sim2dWorld:
                     acc[2] = True
                 acc[3] = True
 
-            lb.tibia.each_arbiter(visit)
+            lb.pad.each_arbiter(visit)
             if acc[3]:
                 impulse_z[leg] += acc[0]
                 f = acc[1] * inv_h
@@ -375,7 +389,7 @@ class Sim2dWorld:
     def _touching(self, leg: int) -> bool:
         """The foot has a contact with the ground now (an arbiter with contact points)."""
         found = []
-        self.legs_bodies[leg].tibia.each_arbiter(lambda arb: found.append(1))
+        self.legs_bodies[leg].pad.each_arbiter(lambda arb: found.append(1))
         return bool(found)
 
     def _sole_world(self, leg: int) -> tuple[float, float]:
@@ -397,9 +411,16 @@ class Sim2dWorld:
     def _ground_below(self, leg: int, x: float, z: float) -> float:
         """Height of the ground of the leg's plane straight below (x, z), stones included."""
         plane = self.plane_of[leg]
-        hit = self.space.segment_query_first((x, z + 0.01), (x, z - 5.0), 0.0,
-                                             pymunk.ShapeFilter(mask=1 << plane))
+        hit = self.space.segment_query_first((x, z + 0.01), (x, z - 5.0), 0.0, self._plane_filters[plane])
         return hit.point.y if hit is not None else self.ground.height(plane, x)
+
+    def _gap(self, leg: int) -> float:
+        """Distance from the foot's pad to the nearest ground of its plane (on a slope the sole,
+        the circle's lowest point, stands above the ground straight below it)."""
+        reach = FOOT_RADIUS + 0.05
+        hit = self.space.point_query_nearest(self.legs_bodies[leg].pad.position, reach,
+                                             self._plane_filters[self.plane_of[leg]])
+        return hit.distance - FOOT_RADIUS if hit is not None else 0.05
 
     def _build(self, force: list[float], peak: list[float], side: list[bool], touched: list[int]) -> Sensors:
         n = self._n
@@ -413,8 +434,10 @@ class Sim2dWorld:
             wx, wz = self._sole_world(i)
             bx, bz = self._sole_body(i)
             below = self._ground_below(i, wx, wz)
-            gap = max(0.0, wz - below)
-            contact = touched[i] > 0 or gap <= CONTACT_GAP
+            gap = self._gap(i)
+            # Hysteresis: a foot in contact keeps it until it is RELEASE_GAP clear of the ground or
+            # was in the air through the step's last quarter (a lever of a few millimetres is no slip).
+            contact = touched[i] > 0 or gap <= (RELEASE_GAP if self._was_contact[i] else CONTACT_GAP)
             bump = contact and peak[i] > self.bump_force and (not self._was_contact[i] or side[i])
             hip, knee = lb.femur.angle - angle, lb.tibia.angle - lb.femur.angle
             lo_h, hi_h = lb.leg.limits.hip
@@ -422,7 +445,7 @@ class Sim2dWorld:
             at_limit = not self._reach[i] or not (lo_h <= hip <= hi_h and lo_k <= knee <= hi_k)
             y = self.lateral[i]
             legs.append(LegSensors((hip, knee), (bx, y, bz), (wx, y, wz), force[i] if contact else 0.0, contact,
-                                   bump, at_limit, 0.0 if contact else gap))
+                                   bump, at_limit, 0.0 if contact else max(0.0, wz - below)))
             contacts.append(contact)
             self._contact[i] = contact
             self._force[i] = force[i]
