@@ -17,6 +17,8 @@ from __future__ import annotations
 import math
 import random
 from collections import deque
+from itertools import compress
+from operator import is_not
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -145,7 +147,8 @@ class Executor:
         self._idle_raisers: NetState | None = None  # a state in which no raiser can advance
         self._plan_acts: tuple[bool, ...] | None = None
         self._ups: tuple[bool, ...] = ()  # per leg: a free_leg behavior drives it
-        self._plan: list[tuple[Action, int]] = []  # the continuous actions of the active behaviors
+        self._plan: tuple[tuple[Action, int], ...] = ()  # the continuous actions of the active behaviors
+        self._plans: dict[tuple[bool, ...], tuple] = {}  # the above per activations seen
         self._moving = False
         self._pcache: list[dict[str, object]] = [{} for _ in graph.nodes]
         self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
@@ -197,17 +200,22 @@ class Executor:
 
     def _plan_for(self, acts: tuple[bool, ...]) -> None:
         """What follows from the activations alone: legs driven up, moving, the actions to run."""
-        sem = self.sem
         self._plan_acts = acts
-        self._ups = tuple(any(acts[k] for k in sem.up[leg]) for leg in range(sem.legs))
-        self._moving = any(acts[k] for k in sem.movers)
-        plan = []
-        for k, kind in enumerate(self._kinds):
-            if acts[k]:
-                fn = ACTIONS.get(kind)
-                if fn is not None:
-                    plan.append((fn, k))
-        self._plan = plan
+        known = self._plans.get(acts)
+        if known is None:
+            sem = self.sem
+            ups = tuple(any(acts[k] for k in sem.up[leg]) for leg in range(sem.legs))
+            plan = []
+            for k, kind in enumerate(self._kinds):
+                if acts[k]:
+                    fn = ACTIONS.get(kind)
+                    if fn is not None:
+                        plan.append((fn, k))
+            known = (ups, any(acts[k] for k in sem.movers), tuple(plan))
+            if len(self._plans) > 10_000:
+                self._plans.clear()
+            self._plans[acts] = known
+        self._ups, self._moving, self._plan = known
 
     def _note_sends(self, before) -> None:
         """Give each newly sent message a delivery time (seeded), keeping per-link order."""
@@ -218,9 +226,9 @@ class Executor:
         lo, hi = self.delay
         old = before if before is not None else ((),) * len(chans)
         emptied = False
-        for e, (q, was) in enumerate(zip(chans, old)):
-            if q is was:
-                continue  # the semantics rebuilds only the channels it changes
+        # The semantics rebuilds only the channels it changes: visit those (found at C speed).
+        for e in compress(range(len(chans)), map(is_not, chans, old)):
+            q = chans[e]
             due = self.due[e]
             n = len(q)
             if len(due) == n:

@@ -60,6 +60,7 @@ matplotlib only inside :func:`write_terrain`.
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import os
@@ -510,10 +511,23 @@ def make_terrain(preset: str, *, seed: int | np.random.Generator = 0, size: tupl
         layer = np.zeros_like(base)
         _stamp(layer, (ox, oy), cell, x, y, r, h)
         base = base + layer
-        rocks = tuple(Rock(*t) for t in zip(x.tolist(), y.tolist(), r.tolist(), h.tolist()))
+        rocks = _rocks(x.tolist(), y.tolist(), r.tolist(), h.tolist())
     params = tuple(sorted((k, v) for k, v in values.items() if k not in _ROCK_PARAMS))
     return Terrain(base, cell=cell, origin=(ox, oy), rocks=rocks, name=preset, seed=seed_value,
                    rock_model=model, params=params)
+
+
+def _rocks(x: list[float], y: list[float], r: list[float], h: list[float]) -> tuple[Rock, ...]:
+    """The :class:`Rock` records, built with the cyclic garbage collector paused: a long strip holds
+    hundreds of thousands of them (none in a cycle), and the collector's full passes over them
+    while they are made cost more than making them."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return tuple(map(Rock, x, y, r, h))
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def parse_size(text: str) -> tuple[float, float]:
