@@ -126,8 +126,9 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
     rises: list[float] = []
     min_margin = ex.sensors.body.margin
     tipped = False
-    # A body counts as stopped when it moves less than this in a tick: exactly still in the
-    # kinematic world; a physics world's body sways, and says how slow counts as stopped.
+    # A body counts as stopped when it advances less than this in a tick: exactly still in the
+    # kinematic world; a physics world's body sways (and a leg against a rock pushes it back),
+    # and the world says how slow counts as stopped.
     still_step = max(1e-7, float(getattr(world, "still_speed", 0.0)) * ex.dt)
     wall0 = time.perf_counter()
     last_x = start
@@ -155,7 +156,7 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
             pending_bumps.append((ex.time, leg, ex.feet[leg][2], s.legs[leg].foot_world[2], False))
         still = []
         for tb, leg, ref0, z0, reacted in pending_bumps:
-            stopped = abs(x - last_x) < still_step
+            stopped = x - last_x < still_step
             if not reacted and stopped and ex.feet[leg][2] > ref0 + 1e-4:
                 reactions.append(ex.time - tb)
                 reacted = True

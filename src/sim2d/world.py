@@ -214,7 +214,7 @@ class Sim2dWorld:
         self._touch_window = 0
         if settle > 0:
             for _ in range(max(1, round(settle / self.dt_inner))):
-                self._substep(self.dt_inner, [], [], [], [], [])
+                space.step(self.dt_inner)
             # References start where the settled feet are, so an idle world stays put.
             for leg in range(n):
                 self._refs[leg] = list(self._sole_body(leg))
@@ -275,16 +275,27 @@ class Sim2dWorld:
         # a rock or below the ground does not lever the other feet off theirs. The network sees
         # the contact (and a bump) at the end of the step and decides.
         held: list[tuple[float, float] | None] = [None] * n
-        airborne = [not c for c in self._was_contact]
+        airborne = [i for i in range(n) if not self._was_contact[i]]
+        everyone = list(range(n))
+        # The sole is the circle's lowest point in the world: the circle's centre is FOOT_RADIUS
+        # above it along world z, which the body frame sees turned by -angle (fixed for the step:
+        # the body turns by milliradians in a tick).
+        angle = self.body.angle
+        lift = (FOOT_RADIUS * math.sin(angle), FOOT_RADIUS * math.cos(angle))
+        self._ik_key = [None] * n
         for k in range(parts):
-            self._advance_refs(h, held)
-            self._substep(h, impulse_z, peak, side, touched, [k >= parts - tail])
-            for i in range(n):
-                if airborne[i] and held[i] is None and self._touching(i):
+            self._advance_refs(h, held, lift)
+            self.space.step(h)
+            # Swinging feet are watched every substep (touch, bump); all feet in the last quarter
+            # of the step, whose mean contact impulse is the force the sensors report.
+            last = k >= parts - tail
+            self._contacts(everyone if last else airborne, impulse_z if last else None, peak, side, touched)
+            for i in airborne:
+                if held[i] is None and touched[i]:
                     bx, bz = self._sole_body(i)
                     held[i] = (bx, bz - TOUCH_PRESS)
         self._time += dt
-        force = [iz / dt for iz in impulse_z]
+        force = [iz / (tail * h) for iz in impulse_z]
         self._sensors = self._build(force, peak, side, touched)
         for observe in self.observers:
             observe(self)
@@ -333,64 +344,53 @@ class Sim2dWorld:
         return -self.body.angle
 
     # -- internals ---------------------------------------------------------------------------------
-    def _advance_refs(self, h: float, held: list[tuple[float, float] | None]) -> None:
+    def _advance_refs(self, h: float, held: list[tuple[float, float] | None], lift: tuple[float, float]) -> None:
         """Move each internal reference towards its target by at most its foot speed, and servo to it.
 
-        ``held``: per leg, where a guarded foot stopped (body frame), or None.
+        ``held``: per leg, where a guarded foot stopped (body frame), or None; ``lift``: the
+        body-frame offset from a sole to its circle's centre.
         """
-        s, c = math.sin(self.body.angle), math.cos(self.body.angle)
+        keys = self._ik_key
         for leg in range(self._n):
             ref = self._refs[leg]
             stop = held[leg]
             tx, tz = self._targets[leg] if stop is None else stop
             dx, dz = tx - ref[0], tz - ref[1]
-            d = math.hypot(dx, dz)
-            step = self._speeds[leg] * h
-            if d > step:
-                ref[0] += dx * step / d
-                ref[1] += dz * step / d
-            else:
-                ref[0], ref[1] = tx, tz
-            # The sole is the circle's lowest point in the world: the circle's centre is FOOT_RADIUS
-            # above it along world z, which the body frame sees rotated by -angle.
-            hip, knee, _ok = self.kin[leg].ik(ref[0] + FOOT_RADIUS * s, ref[1] + FOOT_RADIUS * c)
-            self.legs_bodies[leg].set_targets(hip, knee)
+            if dx or dz:
+                d = math.hypot(dx, dz)
+                step = self._speeds[leg] * h
+                if d > step:
+                    ref[0] += dx * step / d
+                    ref[1] += dz * step / d
+                else:
+                    ref[0], ref[1] = tx, tz
+            key = (ref[0], ref[1])
+            if key != keys[leg]:  # a reference that holds needs no new IK
+                keys[leg] = key
+                hip, knee, _ok = self.kin[leg].ik(ref[0] + lift[0], ref[1] + lift[1])
+                self.legs_bodies[leg].set_targets(hip, knee)
 
-    def _substep(self, h: float, impulse_z: list[float], peak: list[float], side: list[bool], touched: list[int],
-                 tail: list[bool]) -> None:
-        self.space.step(h)
-        if not impulse_z:
-            return
-        inv_h = 1.0 / h
-        count = tail[0]
-        for leg, lb in enumerate(self.legs_bodies):
-            acc = [0.0, 0.0, False, False]
-
-            def visit(arb: pymunk.Arbiter, acc=acc) -> None:
+    def _contacts(self, legs: list[int], impulse_z: list[float] | None, peak: list[float], side: list[bool],
+                  touched: list[int]) -> None:
+        """Read the contact impulses (arbiters) of ``legs``' pads after a substep."""
+        inv_h = 1.0 / self.space.current_time_step
+        bump = self.bump_force
+        for leg in legs:
+            arbs: list[pymunk.Arbiter] = []
+            self.legs_bodies[leg].pad.each_arbiter(arbs.append)
+            if not arbs:
+                continue
+            touched[leg] += 1
+            for arb in arbs:
                 j = arb.total_impulse
-                acc[0] += abs(j.y)
-                acc[1] = max(acc[1], math.hypot(j.x, j.y))
-                n = arb.normal
-                if abs(n.x) > abs(n.y):
-                    acc[2] = True
-                acc[3] = True
-
-            lb.pad.each_arbiter(visit)
-            if acc[3]:
-                impulse_z[leg] += acc[0]
-                f = acc[1] * inv_h
+                if impulse_z is not None:
+                    impulse_z[leg] += abs(j.y)
+                f = math.hypot(j.x, j.y) * inv_h
                 if f > peak[leg]:
                     peak[leg] = f
-                if acc[2] and f > self.bump_force:
+                n = arb.normal
+                if f > bump and abs(n.x) > abs(n.y):  # a rock's side: a horizontal bump
                     side[leg] = True
-                if count:
-                    touched[leg] += 1
-
-    def _touching(self, leg: int) -> bool:
-        """The foot has a contact with the ground now (an arbiter with contact points)."""
-        found = []
-        self.legs_bodies[leg].pad.each_arbiter(lambda arb: found.append(1))
-        return bool(found)
 
     def _sole_world(self, leg: int) -> tuple[float, float]:
         lb = self.legs_bodies[leg]
