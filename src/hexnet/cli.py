@@ -135,6 +135,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--crumble-rate", type=float, default=0.0, metavar="PER_MIN",
                      help="inject crumbling footholds: expected number per supporting leg per minute (default 0)")
     run.add_argument("--no-plots", action="store_true", help="write trace and metrics only")
+    run.add_argument("--view", action="store_true", help="watch the walk in a live window (--world sim2d, needs a display)")
+    run.add_argument("--video", metavar="OUT.mp4|OUT.gif",
+                     help="record the walk (--world sim2d): .mp4 needs ffmpeg, .gif needs pillow")
     run.set_defaults(func=cmd_run)
 
     terrain = sub.add_parser("terrain", help="generate a terrain (Moore's rock model) and write it",
@@ -338,6 +341,7 @@ def cmd_run(args) -> int:
         length = max(6.0, 2.0 + 1.5 * args.minutes)
         terrain = _terrain_for(args.terrain, args.seed, length)
         world = make_world(args.world, graph, terrain)
+        recorder = _watch(world, args)
         result = simulate(graph, world, minutes=args.minutes, gait=args.gait, switches=args.switch_at,
                           control_hz=args.control_hz, seed=args.seed, mode=Mode(args.mode), sets=args.set,
                           crumble_rate=args.crumble_rate,
@@ -346,6 +350,8 @@ def cmd_run(args) -> int:
                                 "world": args.world, "mode": args.mode, "gait": args.gait,
                                 "switches": [list(s) for s in args.switch_at]})
         written = write_outputs(result, args.out, terrain=terrain, plots=not args.no_plots)
+        if recorder is not None:
+            written.append(recorder.close())
     except UsageError as exc:
         print(f"hexnet run: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -355,6 +361,21 @@ def cmd_run(args) -> int:
           f"{len(m['violations'])} violations{', TIPPED OVER' if m['tipped_over'] else ''}")
     print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
     return EXIT_FINDINGS if m["violations"] or m["tipped_over"] else EXIT_OK
+
+
+def _watch(world, args):
+    """Attach ``--view`` and ``--video`` to a sim2d world; the video recorder (to close), or None."""
+    from hexnet.errors import UsageError
+
+    if not (args.view or args.video):
+        return None
+    if args.world != "sim2d":
+        raise UsageError("--view and --video show the sim2d world: add --world sim2d")
+    from sim2d.view import LiveView, VideoRecorder
+
+    if args.view:
+        LiveView(world)
+    return VideoRecorder(world, args.video) if args.video else None
 
 
 def cmd_terrain(args) -> int:
