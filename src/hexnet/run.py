@@ -132,6 +132,14 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
     still_step = max(1e-7, float(getattr(world, "still_speed", 0.0)) * ex.dt)
     wall0 = time.perf_counter()
     last_x = start
+    texts: dict = {}  # Event -> its description (events are values that recur)
+    last_phase, phase_ints = None, ()
+
+    def describe(e) -> str:
+        text = texts.get(e)
+        if text is None:
+            text = texts[e] = e.describe(graph)
+        return text
     for n in range(n_ticks):
         while pending and pending[0][0] * 60 <= ex.time + 1e-9:
             _m, g = pending.pop(0)
@@ -169,10 +177,14 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
         pending_bumps = still
         last_x = x
         min_margin = min(min_margin, s.body.margin)
+        phase = ex.state.phase
+        if phase is not last_phase:
+            last_phase, phase_ints = phase, tuple([int(p) for p in phase])
+        legs = s.legs
         trace.append(Tick(ex.time, s.body.position, s.body.pitch, s.body.roll,
-                          tuple(leg.foot_world for leg in s.legs), tuple(int(p) for p in ex.state.phase),
-                          tuple(leg.contact for leg in s.legs), s.body.margin, _gait_of(ex),
-                          tuple(e.describe(graph) for e in ex.events), tuple(ex.bumps_now)))
+                          tuple([leg.foot_world for leg in legs]), phase_ints,
+                          tuple([leg.contact for leg in legs]), s.body.margin, _gait_of(ex),
+                          tuple([describe(e) for e in ex.events]) if ex.events else (), tuple(ex.bumps_now)))
         if progress is not None and n % 200 == 0:
             progress((n + 1) / n_ticks)
         if s.body.tipped:

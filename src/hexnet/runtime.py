@@ -154,6 +154,9 @@ class Executor:
         self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
         self._plan_for(self.acts)
+        # Events are immutable values: the ones the executor applies again and again are made once.
+        self._deliveries = tuple(Event.deliver(e) for e in range(self.sem.n_edges))
+        self._senses: dict[tuple[Percept, int], Event] = {}
 
     # -- parameters (the planners' seam) ---------------------------------------------------------
     def param(self, k: int, name: str) -> float:
@@ -258,8 +261,14 @@ class Executor:
                     best, when = e, head
             if best < 0:
                 return progressed
-            self.apply(Event.deliver(best))
+            self.apply(self._deliveries[best])
             progressed = True
+
+    def _sense_event(self, p: Percept, leg: int) -> Event:
+        e = self._senses.get((p, leg))
+        if e is None:
+            e = self._senses[(p, leg)] = Event.sense(p, leg)
+        return e
 
     def _candidates(self, leg: int) -> tuple[tuple[Percept, Callable[[LegSensors], bool]], ...]:
         """The percepts the semantics makes possible on ``leg`` now, in :data:`_SENSED` order, with their tests."""
@@ -288,7 +297,7 @@ class Executor:
                 if test(L):
                     if p is Percept.BUMP:
                         self.bumps_now.append(leg)
-                    self.apply(Event.sense(p, leg))
+                    self.apply(self._sense_event(p, leg))
                     applied = True
                     break
         state, acts = self.state, self.acts
