@@ -41,6 +41,7 @@ CLEAR_HEIGHT = 0.01  # m above the terrain at which a lifting foot counts as cle
 RAISE_SPEED = 0.15  # m/s: how fast free_leg raises a bumped foot (the reflex)
 STALL_TICKS = 3  # ticks without body motion, while commanded, after which a stroke counts as blocked
 POSTURE_GAIN = 1.5  # 1/s: proportional gain of roll, pitch and clearance
+STEP_MEMO = 50_000  # transitions remembered (then forgotten all at once)
 
 
 _SENSED: dict[Percept, Callable[[LegSensors], bool]] = {
@@ -157,6 +158,7 @@ class Executor:
         # Events are immutable values: the ones the executor applies again and again are made once.
         self._deliveries = tuple(Event.deliver(e) for e in range(self.sem.n_edges))
         self._senses: dict[tuple[Percept, int], Event] = {}
+        self._steps: dict[tuple[NetState, Event], NetState] = {}  # memo of the semantics' step
 
     # -- parameters (the planners' seam) ---------------------------------------------------------
     def param(self, k: int, name: str) -> float:
@@ -189,8 +191,17 @@ class Executor:
 
     # -- discrete part: all through the semantics -------------------------------------------------
     def apply(self, event: Event) -> None:
-        before = self.state.chans
-        self.state = self.sem.step(self.state, event)
+        state = self.state
+        before = state.chans
+        # The transition function is pure and a walk revisits its states: remember its answers.
+        key = (state, event)
+        nxt = self._steps.get(key)
+        if nxt is None:
+            nxt = self.sem.step(state, event)
+            if len(self._steps) >= STEP_MEMO:
+                self._steps.clear()
+            self._steps[key] = nxt
+        self.state = nxt
         self.events.append(event)
         if event.kind is EventKind.DELIVER:
             self.due[event.edge].popleft()
