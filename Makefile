@@ -51,6 +51,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/lint.py
 	$(BIN)/python bench/run.py
 	$(BIN)/python bench/check.py
+	$(BIN)/python bench/sim2d.py
 
 soak: $(STAMP)
 	HEXNET_SOAK=1 $(BIN)/python -m pytest -q -p no:cacheprovider tests/property/test_verify_reference.py \
