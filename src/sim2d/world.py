@@ -34,9 +34,10 @@ Sensing
 All from physics after each step (the step's substeps at ``dt_inner``, default 1/240 s):
 
 * ``joints``: ``(hip, knee)`` from the link bodies' angles.
-* ``force``: the vertical ground reaction on the foot, the mean over the step of its contact
-  impulses (arbiters) divided by time; ``contact``: the foot touched the ground in the last
-  quarter of the step's substeps, or its sole is within :data:`CONTACT_GAP` of the ground.
+* ``force``: the vertical ground reaction on the foot, the mean of its contact impulses
+  (arbiters) over the step's last quarter divided by that time; ``contact``: the pad touched the
+  ground (in any substep for a foot that was in the air, in the last quarter otherwise), or is
+  within :data:`CONTACT_GAP` of it (:data:`RELEASE_GAP` for a foot already in contact).
 * ``bump``: a foot that was in the air at the end of the previous step touched the ground with
   a peak contact force above ``bump_force`` (a vertical bump), or touched it through a contact
   whose normal is closer to horizontal than vertical (a rock's side: a horizontal bump) with
