@@ -848,14 +848,16 @@ class KinematicWorld:
             a11 = a12 = a13 = a22 = a23 = a33 = b1 = b2 = b3 = 0.0
             spcr, cpcr, cpsr, spsr = sp * cr, cp * cr, cp * sr, sp * sr
             rows = []
+            add = rows.append
+            jz = -cpcr  # the same for every foot
+            jzjz = jz * jz
             for i, dx, dy, z, tz in feet:
                 dz = z - Z
                 f = spcr * dx - sr * dy + cpcr * dz - tz  # body-frame z minus its target
-                jz = -cpcr
                 jr = -spsr * dx - cr * dy - cpsr * dz
                 jp = cpcr * dx - spcr * dz
-                rows.append((i, f, jz, jr, jp))
-                a11 += jz * jz
+                add((i, f, jz, jr, jp))
+                a11 += jzjz
                 a12 += jz * jr
                 a13 += jz * jp
                 a22 += jr * jr
