@@ -85,6 +85,18 @@ def _gait_of(ex: Executor) -> str:
     return FREE_GAIT
 
 
+def _crumble_allowed(ex: Executor, neighbours) -> bool:
+    """The guard on lost footholds, as the checker states it (``verify.model.Environment.guarded_slips``):
+    no other foothold is still being regained (a non-supporting leg that raise_legs has not
+    selected), and every neighbour supports, is not selected and its free_leg is not active."""
+    sem, state = ex.sem, ex.state
+    selected = {i for k in sem.raisers for i in state.mem[k].group}  # type: ignore[union-attr]
+    if any(p is not Phase.SUPPORT and i not in selected for i, p in enumerate(state.phase)):
+        return False
+    return all(state.phase[j] is Phase.SUPPORT and j not in selected and not any(ex.acts[k] for k in sem.up[j])
+               for j in neighbours)
+
+
 def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
              switches: list[tuple[float, str]] = (), control_hz: float = 20.0, seed: int = 0,
              mode: Mode = Mode.ASYNC, delay: tuple[float, float] = (0.0, 0.05), sets: list[tuple[str, str, object]] = (),
@@ -93,9 +105,10 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
     """Run for ``minutes`` of simulated time; ``switches`` are (minute, gait) pairs applied in order.
 
     ``crumble_rate`` injects crumbling footholds: the expected number per supporting leg per
-    minute, drawn from a seeded RNG. The environment is fair in the sense of DESIGN section 6: a
-    foothold only gives way under a leg whose neighbours all support and are not being lifted
-    (else no network could help).
+    minute, drawn from a seeded RNG. The environment is fair in the sense of DESIGN section 6, under
+    the checker's assumption (``verify`` explores slips "guarded" so): footholds are lost one at a
+    time, and only under a leg whose neighbours all support, none of them selected for lifting or
+    exhibited free (else no network could help).
     """
     if minutes <= 0:
         raise UsageError("--minutes must be positive")
@@ -147,12 +160,13 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
                 ex.set_param(ex.sem.node_ids[k], "gait", g)
         if crumble_rate:
             p = crumble_rate * ex.dt / 60.0
+            gone = False  # a foothold crumbled in this tick: the network has not sensed it yet
             for leg in range(robot.legs):
-                if ex.state.phase[leg] is Phase.SUPPORT and faults.random() < p and all(
-                        ex.state.phase[j] is Phase.SUPPORT and not any(ex.acts[k] for k in ex.sem.up[j])
-                        for j in robot.neighbours(leg)):
+                if ex.state.phase[leg] is Phase.SUPPORT and faults.random() < p and not gone \
+                        and _crumble_allowed(ex, robot.neighbours(leg)):
                     if world.crumble(leg):
                         crumbles += 1
+                        gone = True
                         ex.sensors = world.sense()
         s = ex.tick()
         x = s.body.position[0]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, find, given, settings
+from hypothesis import Phase as HPhase
 from hypothesis import strategies as st
 
 import hexnet
@@ -33,3 +34,80 @@ def test_random_walks_keep_support_and_stability(preset, seed, max_delay, start,
     assert "adjacent-never-both-free" not in names
     assert "cog-in-support" not in names
     assert "no-leg-recovered-twice" not in names
+
+
+# -- the mutant without support, at runtime ----------------------------------------------------------
+
+MUTANT = hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "hexapod_no_support.yaml"))
+
+
+class _DeepCrumbles(KinematicWorld):
+    """Footholds that give way deeply: the foot was standing on a rock that broke, and hangs ``drop``
+    above the ground it must find again (the default world's 1 cm is regained within one tick)."""
+
+    drop = 0.15
+
+    def crumble(self, leg: int, drop: float | None = None) -> bool:
+        return super().crumble(leg, self.drop)
+
+
+_CASES = st.fixed_dictionaries({
+    "preset": st.sampled_from(["flat", "rough", "slope", "step"]), "seed": st.integers(0, 10_000),
+    "max_delay": st.sampled_from([0.0, 0.02, 0.05]), "start": st.sampled_from(sorted(SAFE)),
+    "switches": st.lists(st.tuples(st.floats(0.1, 1.4), st.sampled_from(sorted(SAFE))), max_size=3),
+    "rate": st.sampled_from([20.0, 40.0, 60.0]), "drop": st.sampled_from([0.15, 0.2])})
+
+
+def _crumbling_walk(graph, case):
+    terrain = make_terrain(case["preset"], seed=case["seed"], size=(5.0, 3.0))
+    world = _DeepCrumbles(graph.spec.robot.geometry, terrain)
+    world.drop = case["drop"]
+    m = simulate(graph, world, minutes=1.5, gait=case["start"], switches=sorted(case["switches"]), seed=case["seed"],
+                 delay=(0.0, case["max_delay"]), crumble_rate=case["rate"]).metrics
+    return {v["name"] for v in m["violations"]}, m["tipped_over"]
+
+
+_SEARCH = settings(max_examples=60, database=None, derandomize=True, phases=[HPhase.generate], deadline=None,
+                   suppress_health_check=[HealthCheck.too_slow])
+
+
+def test_no_support_mutant_breaks_adjacency_where_the_shipped_spec_does_not():
+    """A generated case on which the monitor flags the mutant without support, and not the shipped spec.
+
+    The honest account: the mutant differs at runtime only through crumbling footholds, and only
+    deep ones. The sequencer places a group before it lifts the next, and the free gait picks legs
+    whose neighbours support, so without a lost foothold the mutant walks like the shipped spec.
+    Footholds are lost as the checker assumes (one at a time, never beside a leg selected or free),
+    and a foot that crumbles 1 cm is back on the ground within one control tick, before any
+    neighbour can leave it. A foot left 15-20 cm above the ground (a rock that broke) is still
+    seeking it when raise_legs, its group placed, lifts the next group: without support that group
+    may hold the seeking leg's neighbour, and two adjacent legs are off the ground; the shipped
+    spec's support inhibits that neighbour's free_leg. Message delays only slow the lift down.
+    """
+    def differs(case) -> bool:
+        mutant, _ = _crumbling_walk(MUTANT, case)
+        if "adjacent-never-both-free" not in mutant:
+            return False
+        shipped, _ = _crumbling_walk(GRAPH, case)
+        return "adjacent-never-both-free" not in shipped
+    case = find(_CASES, differs, settings=_SEARCH)
+    assert "adjacent-never-both-free" not in _crumbling_walk(GRAPH, case)[0]
+
+
+def test_no_support_mutant_tips_over_where_its_geometry_allows():
+    """On some generated case the mutant lifts a neighbour of a seeking leg and falls over; the shipped spec walks on."""
+    def falls(case) -> bool:
+        mutant, tipped = _crumbling_walk(MUTANT, case)
+        if not (tipped and "adjacent-never-both-free" in mutant):
+            return False
+        shipped, shipped_tipped = _crumbling_walk(GRAPH, case)
+        return not shipped_tipped and "adjacent-never-both-free" not in shipped
+    find(_CASES, falls, settings=_SEARCH)
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(case=_CASES)
+def test_shipped_spec_keeps_adjacency_through_deep_crumbles(case):
+    """Under the same deep, guarded crumbles the shipped spec never has two adjacent legs off the ground."""
+    names, _tipped = _crumbling_walk(GRAPH, case)
+    assert "adjacent-never-both-free" not in names
