@@ -159,6 +159,7 @@ class Executor:
         self._deliveries = tuple(Event.deliver(e) for e in range(self.sem.n_edges))
         self._senses: dict[tuple[Percept, int], Event] = {}
         self._steps: dict[tuple[NetState, Event], NetState] = {}  # memo of the semantics' step
+        self._blocked_for: tuple = (None, None, [])  # (sensors, phases, blocked legs) last computed
 
     # -- parameters (the planners' seam) ---------------------------------------------------------
     def param(self, k: int, name: str) -> float:
@@ -300,7 +301,9 @@ class Executor:
         legs = s.legs
         for leg in range(sem.legs):
             # The semantics says which percepts are possible; the sensors say which one happened.
-            cands = self._candidates(leg)
+            cands = self._cand[leg] if self.state is self._cand_state else None
+            if cands is None:
+                cands = self._candidates(leg)
             if not cands:
                 continue
             L = legs[leg]
@@ -343,7 +346,11 @@ class Executor:
     def _blocked(self, s: Sensors) -> list[int]:
         """Supporting legs at the end of their reach: the body cannot advance further on them."""
         phase = self.state.phase
-        return [leg for leg, L in enumerate(s.legs) if L.at_limit and phase[leg] is Phase.SUPPORT]
+        if self._blocked_for[0] is s and self._blocked_for[1] is phase:
+            return self._blocked_for[2]
+        blocked = [leg for leg, L in enumerate(s.legs) if L.at_limit and phase[leg] is Phase.SUPPORT]
+        self._blocked_for = (s, phase, blocked)
+        return blocked
 
     def _stroke_done(self, k: int, s: Sensors) -> bool:
         moved = s.body.position[0] - self.move_start_x
@@ -547,7 +554,17 @@ def _plane_slopes(points) -> tuple[float, float]:
     return (sxz * syy - syz * sxy) / det, (syz * sxx - sxz * sxy) / det
 
 
-ACTIONS["clearance"] = lambda ctx, k: _posture(ctx, k, "clearance")
-ACTIONS["pitch"] = lambda ctx, k: _posture(ctx, k, "pitch")
-ACTIONS["roll"] = lambda ctx, k: _posture(ctx, k, "roll")
+@action("clearance")
+def _clearance(ctx: _Ctx, k: int) -> None:
+    _posture(ctx, k, "clearance")
+
+
+@action("pitch")
+def _pitch(ctx: _Ctx, k: int) -> None:
+    _posture(ctx, k, "pitch")
+
+
+@action("roll")
+def _roll(ctx: _Ctx, k: int) -> None:
+    _posture(ctx, k, "roll")
 
