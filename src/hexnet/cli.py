@@ -180,6 +180,9 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--environment", default="bump,slip", metavar="LIST",
                        help="environment events to explore: any of bump, slip (slip and crumble), "
                             "'none', and 'unguarded' to allow slips beside lifted legs (default: bump,slip)")
+    check.add_argument("--no-reduce", action="store_true",
+                       help="explore without slicing, merged slip/crumble, the late gait choice and symmetry "
+                            "(to compare: the verdicts must be the same)")
     check.add_argument("--max-states", type=int, default=None, metavar="N", help="stop after N states (exit 3)")
     check.add_argument("--max-memory", type=parse_size, default=None, metavar="SIZE",
                        help="stop when the search holds this much memory, e.g. 500MB (exit 3)")
@@ -437,7 +440,7 @@ def _check_options(args):
     if args.timeout is not None and args.timeout <= 0:
         raise _UsageExit("--timeout must be positive")
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
-    return Options(Mode(args.mode), tuple(args.property), budget, env, delay)
+    return Options(Mode(args.mode), tuple(args.property), budget, env, delay, reduce=not args.no_reduce)
 
 
 def _environment(words: set[str]):

@@ -288,6 +288,8 @@ class Semantics:
         self.gait_groups = {g.name: g.groups for g in graph.gaits}
         self._adjacent = tuple(graph.neighbours(leg) for leg in range(self.legs))
         self._acts_cache: dict[tuple[bool, ...], tuple[bool, ...]] = {}  # pure function of the registers
+        self.acts_cache_limit = 200_000
+        """Entries kept in the activation cache before it is cleared (a search trades speed for memory)."""
 
     # -- states ------------------------------------------------------------------------------
     def initial(self, gait: str | None = None, quiescent: bool = False) -> NetState:
@@ -339,7 +341,7 @@ class Semantics:
         cached = self._acts_cache.get(regs)
         if cached is not None:
             return cached
-        if len(self._acts_cache) > 200_000:
+        if len(self._acts_cache) > self.acts_cache_limit:
             self._acts_cache.clear()
         out = []
         for ex, inh in self._rule:

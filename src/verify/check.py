@@ -41,6 +41,7 @@ class Options:
     environment: Environment = Environment()
     max_delay: int | None | str = "spec"
     first_violation: bool = False  # stop the search at the first violation found (still a shortest one)
+    reduce: bool = True  # slicing, merged slip/crumble, late gait choice and symmetry; False: compare without
 
 
 @dataclass(frozen=True)
@@ -116,7 +117,8 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
     unknown = [p for p in wanted if p not in known]
     if unknown:
         raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
-    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay)
+    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
+                  reduce=options.reduce)
     liveness = "every-leg-recovers" in wanted
     movers = model.sem.movers if "bump-response" in wanted else ()
     ex = explore(model, options.budget, keep_graph=liveness, response_movers=movers,
@@ -148,7 +150,8 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
         assumptions += list(FAIRNESS)
     coverage = {"complete": ex.complete, "stopped_by": ex.stopped_by, "frontier": ex.frontier,
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
-                "bytes_per_state": _bytes_per_state(ex)}
+                "bytes_per_state": _bytes_per_state(ex), "reduced": options.reduce,
+                "symmetry": _symmetry_report(model, liveness)}
     return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
                    "native", assumptions, stability(model, ex), coverage, ex.seconds, extra)
 
@@ -160,6 +163,13 @@ def overall(results: Sequence[PropertyResult]) -> str:
     if any(r.holds is None for r in results):
         return "inconclusive"
     return "holds"
+
+
+def _symmetry_report(model: Model, liveness: bool) -> dict | None:
+    """The verified automorphisms, and whether the search could use them (liveness cannot)."""
+    if model.symmetry is None:
+        return None
+    return {**model.symmetry.to_json(), "used": bool(model.symmetry.group) and not liveness}
 
 
 def _bytes_per_state(ex: Exploration) -> int | None:
@@ -213,7 +223,7 @@ def _gait_cycles(graph: NetGraph, options: Options) -> tuple[PropertyResult, dic
     report = {}
     for gait in graph.gaits:
         model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
-                      max_delay=options.max_delay, gait=gait.name)
+                      max_delay=options.max_delay, gait=gait.name, reduce=options.reduce)
         s = model.initial()
         order: list[tuple[int, ...]] = [s.net.mem[model.sem.raisers[0]].group] if model.sem.raisers else []
         # Follow one run, choosing the first possible event each time: a gait is a cycle if the
@@ -242,7 +252,7 @@ def _gait_cycles(graph: NetGraph, options: Options) -> tuple[PropertyResult, dic
 def _gait_switching(graph: NetGraph, options: Options) -> PropertyResult:
     names = [g.name for g in graph.gaits] + [FREE_GAIT]
     model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
-                  max_delay=options.max_delay, gaits=names)
+                  max_delay=options.max_delay, gaits=names, reduce=options.reduce)
     ex = explore(model, options.budget, stop_on_finding=True)
     bad = [f for f in ex.findings.values() if f.prop != "bump-response"]
     if bad:

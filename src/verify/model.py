@@ -31,7 +31,7 @@ from hexnet.semantics import Event, EventKind, Mode, NetState, Percept, Semantic
 from hexnet.spec.model import LinkKind
 from hexnet.vocabulary import Phase
 
-__all__ = ["Environment", "ModelState", "Model", "DISCRETE_KINDS"]
+__all__ = ["Environment", "ModelState", "Model", "DISCRETE_KINDS", "digest"]
 
 DISCRETE_KINDS = frozenset({"free_leg", "contact_leg", "raise_legs", "move_body", "lower_legs"})
 """Kinds whose activation has a discrete effect: they drive leg phases or keep a memory."""
@@ -83,8 +83,10 @@ class Model:
     """
 
     def __init__(self, graph: NetGraph, mode: Mode = Mode.ASYNC, *, environment: Environment | None = None,
-                 max_delay: int | None | str = "spec", gaits: Sequence[str] = (), gait: str | None = None):
+                 max_delay: int | None | str = "spec", gaits: Sequence[str] = (), gait: str | None = None,
+                 reduce: bool = True, symmetry: bool = True):
         self.graph = graph
+        self.reduce = reduce
         self.mode = mode
         self.sem = Semantics(graph, mode)
         self.inv = Invariants(self.sem)
@@ -96,15 +98,15 @@ class Model:
         self.start_gait = gait
         self.response_bound = graph.spec.messages.response_bound
         sem = self.sem
-        self.relevant_nodes = self._relevant_nodes()
+        self.relevant_nodes = self._relevant_nodes() if reduce else frozenset(range(len(sem.kinds)))
         operator_exhibited = {sem.dst[e] for e in range(sem.n_edges) if sem.operator_edge[e]}
         relevant = []
         for e in range(sem.n_edges):
             d = sem.dst[e]
             if d not in self.relevant_nodes:
                 continue
-            if (not sem.operator_edge[e] and graph.edge(e).kind is LinkKind.EXHIBIT and d in operator_exhibited
-                    and sem.kinds[d] not in _READS_SIGNALS):
+            if (reduce and not sem.operator_edge[e] and graph.edge(e).kind is LinkKind.EXHIBIT
+                    and d in operator_exhibited and sem.kinds[d] not in _READS_SIGNALS):
                 continue
             relevant.append(e)
         self.relevant_edges: tuple[int, ...] = tuple(relevant)
@@ -113,12 +115,23 @@ class Model:
         self._tracked = tuple(e for e in relevant if not sem.operator_edge[e])
         self._free_leg = tuple(tuple(k for k in sem.up[leg]) for leg in range(sem.legs))
         self._groups = self._all_groups()
+        self._group_spelling = {frozenset(g): g for g in reversed(list(self._groups))}
         # With max_delay 0 no world event may overtake any message: ages are always 0, not kept.
         self._aging = self.max_delay is not None and self.max_delay > 0
         self._pick = _picker(self.relevant_edges)
         self._pick_sliced = _picker(self.sliced_edges)
         self._pick_tracked = _picker(self._tracked)
         self._memo: dict[object, int] = {}
+        self._mems: list[tuple] = []
+        self._chan_code, self._chans = _chan_codes(sem.capacity)
+        self.sem.acts_cache_limit = 4096  # stored states, not cached activations, should own the memory
+        self._base = self.initial().net  # sliced registers keep their initial values throughout
+        self.symmetry = None
+        self._gathers = None
+        if reduce and symmetry:
+            from verify.symmetry import automorphisms
+
+            self.symmetry = automorphisms(self)
 
     # -- structure ---------------------------------------------------------------------------
     def _relevant_nodes(self) -> frozenset[int]:
@@ -170,18 +183,29 @@ class Model:
                     out.append(ev)
                 continue
             if ev.kind is EventKind.SET_GAIT:
-                # A new gait only matters at the next advance, so choosing it once, while the
-                # group is being placed, reaches every behaviour of choosing it at any time.
-                m = net.mem[sem.index[ev.node]]  # type: ignore[index]
+                # Only the next advance reads a pending gait, and no condition or invariant sees it:
+                # choosing it when that advance could next be taken (the placed group stands, the
+                # raiser is active) reaches every behaviour of choosing it at any earlier moment.
+                k = sem.index[ev.node]  # type: ignore[index]
+                m = net.mem[k]
+                if not self.reduce:
+                    if ev.gait == (m.pending_gait or m.gait):  # type: ignore[union-attr]
+                        continue  # a no-op
+                    out.append(ev)
+                    continue
                 if m.stage is not Stage.LOWER or m.pending_gait is not None or ev.gait == m.gait:
+                    continue
+                if acts is None:
+                    acts = sem.activations(net)
+                if not acts[k] or any(net.phase[i] is not Phase.SUPPORT for i in m.group):  # type: ignore[union-attr]
                     continue
             if ev.kind is EventKind.PERCEPT:
                 p = ev.percept
-                if p is Percept.CRUMBLE:
+                if p is Percept.CRUMBLE and self.reduce:
                     continue
                 if aged_out:
                     continue  # a message must arrive before another world event overtakes it
-                if p is Percept.SLIP:
+                if p is Percept.SLIP or p is Percept.CRUMBLE:
                     if not env.slips:
                         continue
                     if env.guarded_slips:
@@ -254,25 +278,139 @@ class Model:
             nxt, overflow = self.step(state, ev)
             yield ev, nxt, overflow
 
-    # -- compact key -------------------------------------------------------------------------
-    def key(self, state: ModelState) -> bytes:
-        """The state as a 16-byte BLAKE2b digest of its relevant part (hash compaction).
+    # -- compact encoding --------------------------------------------------------------------
+    def encode(self, state: ModelState) -> bytes:
+        """The relevant part of ``state``, exactly, in a few bytes per link (see :meth:`decode`).
 
-        Relevant registers, sends and FIFOs, phases, bumps, memories and ages; sliced links
-        are left out. Two different states share a digest with probability about 2**-128
-        per pair: for 10**9 states, below 10**-20.
+        One byte per relevant register, sent value and FIFO, one per leg for phase and bump,
+        four for the memories (an index into a table of the memory tuples seen), and the ages.
+        Sliced links are left out: their registers never change and what is sent on them is
+        never observed.
         """
         net = state.net
-        pick = self._pick
-        memo = self._memo
-        mem = memo.get(net.mem)
+        mem = self._memo.get(net.mem)
         if mem is None:
-            mem = memo[net.mem] = len(memo)
-        ph = memo.get(net.phase)
-        if ph is None:
-            ph = memo[net.phase] = len(memo)
-        raw = marshal.dumps((pick(net.regs), pick(net.out), pick(net.chans), ph, net.bump, mem, state.ages))
-        return blake2b(raw, digest_size=16).digest()
+            mem = self._memo[net.mem] = len(self._mems)
+            self._mems.append(net.mem)
+        head = bytes(map(_PHASE_CODE.__getitem__, net.phase)) + bytes(net.bump) + mem.to_bytes(4, "little")
+        if self._chan_code is None:  # FIFOs too long for one byte each
+            return head + marshal.dumps((self._pick(net.regs), self._pick(net.out), self._pick(net.chans),
+                                         state.ages), 2)
+        raw = (head + bytes(self._pick(net.regs)) + bytes(self._pick(net.out))
+               + bytes(map(self._chan_code.__getitem__, self._pick(net.chans))))
+        if state.ages:  # each FIFO's ages, as many as it holds messages (at most max_delay <= 64)
+            raw += bytes(a for ages in state.ages for a in ages)
+        return raw
+
+    def decode(self, raw: bytes) -> ModelState:
+        """The state :meth:`encode` wrote ``raw`` for."""
+        legs = self.sem.legs
+        phase = tuple(_PHASES[c] for c in raw[:legs])
+        bump = tuple(c == 1 for c in raw[legs:2 * legs])
+        mem = self._mems[int.from_bytes(raw[2 * legs:2 * legs + 4], "little")]
+        at = 2 * legs + 4
+        regs, out, chans = list(self._base.regs), list(self._base.out), list(self._base.chans)
+        if self._chan_code is None:
+            r, o, c, ages = marshal.loads(raw[at:])
+            for idx, e in enumerate(self.relevant_edges):
+                regs[e], out[e], chans[e] = r[idx], o[idx], c[idx]
+        else:
+            n = len(self.relevant_edges)
+            chan_of = self._chans
+            for idx, e in enumerate(self.relevant_edges):
+                regs[e] = raw[at + idx] == 1
+                out[e] = raw[at + n + idx] == 1
+                chans[e] = chan_of[raw[at + 2 * n + idx]]
+            ages = ()
+            if self._aging:
+                at += 3 * n
+                out_ages = []
+                for e in self._tracked:
+                    k = len(chans[e])
+                    out_ages.append(tuple(raw[at:at + k]))
+                    at += k
+                ages = tuple(out_ages)
+        return ModelState(NetState(tuple(regs), tuple(out), tuple(chans), phase, bump, mem), ages)
+
+    def orbit(self, state: ModelState, raw: bytes) -> bytes:
+        """The least encoding among ``state``'s images under the verified automorphisms (``raw``: its own)."""
+        if self.symmetry is None or not self.symmetry.group:
+            return raw
+        if self._gathers is None:
+            self._gathers = self._image_gathers()
+        if not self._gathers:  # ages or long FIFOs: map the state itself
+            from verify.symmetry import apply
+
+            return min(raw, *(self.encode(apply(self, a, state)) for a in self.symmetry.group))
+        best = raw
+        at = 2 * self.sem.legs
+        mem_id = int.from_bytes(raw[at:at + 4], "little")
+        for auto, gather, mems in self._gathers:
+            image_mem = mems.get(mem_id)
+            if image_mem is None:
+                image_mem = mems[mem_id] = self._image_mem_id(auto, mem_id)
+            image = bytearray(gather(raw))
+            image[at:at + 4] = image_mem.to_bytes(4, "little")
+            if image < best:
+                best = bytes(image)
+        return best
+
+    def _image_gathers(self):
+        """Per automorphism, the byte permutation that encodes a state's image (``[]``: not a permutation)."""
+        if self._aging or self._chan_code is None:
+            return []
+        legs, n = self.sem.legs, len(self.relevant_edges)
+        position = {e: idx for idx, e in enumerate(self.relevant_edges)}
+        out = []
+        for auto in self.symmetry.group:  # type: ignore[union-attr]
+            pre_leg = {t: i for i, t in enumerate(auto.legs)}
+            pre_edge = {t: e for e, t in enumerate(auto.edges)}
+            if any(pre_edge[f] not in position for f in self.relevant_edges):
+                return []
+            src = [pre_leg[t] for t in range(legs)] + [legs + pre_leg[t] for t in range(legs)]
+            src += [2 * legs + k for k in range(4)]
+            head = 2 * legs + 4
+            for block in range(3):  # registers, sent values, FIFOs
+                src += [head + block * n + position[pre_edge[f]] for f in self.relevant_edges]
+            out.append((auto, operator.itemgetter(*src), {}))
+        return out
+
+    def _image_mem_id(self, auto, mem_id: int) -> int:
+        from verify.symmetry import image_memories
+
+        mem = image_memories(self, auto, self._mems[mem_id])
+        k = self._memo.get(mem)
+        if k is None:
+            k = self._memo[mem] = len(self._mems)
+            self._mems.append(mem)
+        return k
+
+    def key(self, state: ModelState) -> bytes:
+        """The state as a 16-byte BLAKE2b digest of :meth:`encode` (hash compaction).
+
+        Two different states share a digest with probability about 2**-128 per pair: for
+        10**9 states, below 10**-20.
+        """
+        return digest(self.encode(state))
+
+
+def digest(raw: bytes) -> bytes:
+    """The 16-byte BLAKE2b digest the search stores for an encoded state."""
+    return blake2b(raw, digest_size=16).digest()
+
+
+_PHASES = tuple(Phase)
+_PHASE_CODE = {p: k for k, p in enumerate(_PHASES)}
+
+
+def _chan_codes(capacity: int) -> tuple[dict[tuple[bool, ...], int] | None, list[tuple[bool, ...]]]:
+    """Every FIFO content of at most ``capacity`` messages, numbered: one byte while capacity <= 7."""
+    if capacity > 7:
+        return None, []
+    chans: list[tuple[bool, ...]] = [()]
+    for n in range(1, capacity + 1):
+        chans += [tuple(bool(b >> (n - 1 - k) & 1) for k in range(n)) for b in range(1 << n)]
+    return {c: k for k, c in enumerate(chans)}, chans
 
 
 def _picker(items: tuple[int, ...]):

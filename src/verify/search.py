@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 from hexnet.semantics import Event, EventKind, Percept
 from hexnet.vocabulary import Phase
-from verify.model import Model, ModelState
+from verify.model import Model, ModelState, digest
 
 __all__ = ["Budget", "Finding", "Exploration", "explore"]
 
@@ -53,8 +53,8 @@ class Exploration:
     complete: bool = True
     stopped_by: str | None = None
     findings: dict[str, Finding] = field(default_factory=dict)
-    parent: array = field(default_factory=lambda: array("l"))
-    via: array = field(default_factory=lambda: array("l"))
+    parent: array = field(default_factory=lambda: array("i"))
+    via: array = field(default_factory=lambda: array("h"))
     edges: list[tuple[int, int, tuple]] | None = None  # (src, dst, event class) when kept
     enabled_classes: list[frozenset] | None = None
     min_margin: tuple[float, int] | None = None
@@ -89,12 +89,17 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
     if tracing:
         tracemalloc.start()
     s0 = model.initial()
-    index: dict[bytes, int] = {model.key(s0): 0}
+    raw0 = model.encode(s0)
+    # Liveness follows one leg, which a leg permutation moves: it needs the unreduced graph.
+    orbit = model.orbit if model.symmetry is not None and not keep_graph else (lambda state, raw: raw)
+    # A set of digests when only reachability matters; a digest -> index map when the graph is kept.
+    index: dict[bytes, int] | None = {digest(raw0): 0} if keep_graph else None
+    seen: set[bytes] | dict[bytes, int] = index if index is not None else {digest(orbit(s0, raw0))}
     out.parent.append(-1)
     out.via.append(-1)
     if keep_graph:
         out.edges, out.enabled_classes = [], []
-    frontier: list[tuple[int, ModelState]] = [(0, s0)]
+    frontier: list[tuple[int, bytes]] = [(0, raw0)]  # encoded: a frontier state costs its encoding only
     _observe(model, out, 0, s0, 0)
     depth = 0
     check_every = 256
@@ -105,11 +110,12 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
             if budget.max_depth is not None and depth >= budget.max_depth:
                 out.complete, out.stopped_by = False, "depth"
                 break
-            nxt: list[tuple[int, ModelState]] = []
-            for pos, (i, s) in enumerate(frontier):
+            nxt: list[tuple[int, bytes]] = []
+            for pos, (i, raw) in enumerate(frontier):
+                s = model.decode(raw)
                 counter += 1
                 if counter % check_every == 0:
-                    reason = _over_budget(budget, out, t0, len(index))
+                    reason = _over_budget(budget, out, t0, len(seen))
                     if reason:
                         out.complete, out.stopped_by = False, reason
                         out.frontier = len(frontier) - pos + len(nxt)
@@ -132,14 +138,22 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
                             f"{model.sem.capacity} messages", i, depth, "a send found the link's FIFO full", n)
                     if response_movers and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
                         _bump_response(model, out, response_movers, i, depth, n, ev, t)
-                    k = model.key(t)
-                    j = index.get(k)
-                    if j is None:
-                        j = len(index)
-                        index[k] = j
+                    traw = model.encode(t)
+                    k = digest(orbit(t, traw))
+                    if index is not None:
+                        j = index.get(k, -1)
+                        new = j < 0
+                    else:
+                        new = k not in seen
+                    if new:
+                        j = len(seen)
+                        if index is not None:
+                            index[k] = j
+                        else:
+                            seen.add(k)  # type: ignore[union-attr]
                         out.parent.append(i)
                         out.via.append(n)
-                        nxt.append((j, t))
+                        nxt.append((j, traw))
                         _observe(model, out, j, t, depth + 1)
                         if cap is not None and j + 1 >= cap:
                             out.complete, out.stopped_by = False, "max-states"
@@ -157,9 +171,8 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
         pass
     except MemoryError:
         out.complete, out.stopped_by = False, "memory"
-    out.states = len(index)
-    if keep_graph:
-        out.index = index
+    out.states = len(seen)
+    out.index = index
     out.depth = depth
     out.seconds = time.perf_counter() - t0
     if tracing:
@@ -169,6 +182,9 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
 
 
 def _environmental(ev: Event) -> bool:
+    """Not a step of the network or the robot: a bump, a slip or an operator's gait switch."""
+    if ev.kind is EventKind.SET_GAIT:
+        return True
     return ev.kind is EventKind.PERCEPT and ev.percept in (Percept.BUMP, Percept.SLIP, Percept.CRUMBLE)
 
 
