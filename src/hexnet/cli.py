@@ -200,9 +200,23 @@ def build_parser() -> argparse.ArgumentParser:
                             description="Replay a counterexample saved by 'hexnet check --trace-out' against "
                             "the spec it names (or --spec), event by event, and report the violation it reaches.",
                             epilog="Exit codes: 0 the trace replays and reaches no violation, 1 it reproduces "
-                                   "a violation, 2 the trace or spec cannot be loaded or an event is impossible.")
+                                   "a violation, 2 the trace or spec cannot be loaded or an event is impossible, "
+                                   "3 with --world: the world never made one of the events happen.\n\n"
+                                   "Example: hexnet replay out/cex.json --world kinematic --out out/cex-world",
+                            formatter_class=argparse.RawDescriptionHelpFormatter)
     replay.add_argument("trace", help="a counterexample JSON file")
     replay.add_argument("--spec", help="the spec to replay against (default: the one recorded in the trace)")
+    replay.add_argument("--world", choices=["kinematic", "sim2d"], default=None,
+                        help="also play the trace on a simulated robot: deliveries in the trace's order, "
+                             "percepts when the world's sensors confirm them, slips as crumbling footholds")
+    replay.add_argument("--terrain", default="flat", metavar="PRESET|FILE",
+                        help="terrain for --world (default flat)")
+    replay.add_argument("--seed", type=int, default=0, help="terrain seed for --world (default 0)")
+    replay.add_argument("--settle", type=float, default=2.0, metavar="S",
+                        help="seconds the world runs on after the last event (default 2)")
+    replay.add_argument("--out", default=None, metavar="DIR",
+                        help="where --world writes trace.jsonl, metrics.json and plots (default: TRACE's name + '-world')")
+    replay.add_argument("--no-plots", action="store_true", help="with --world: skip the PNG plots")
     replay.set_defaults(func=cmd_replay)
 
     export = sub.add_parser("export", help="export a network's model (promela for SPIN)",
@@ -536,6 +550,10 @@ def cmd_replay(args) -> int:
         print(f"hexnet replay: {args.trace}: {exc}", file=sys.stderr)
         return EXIT_INPUT
     print(cex.format())
+    if args.world:
+        code = _replay_world(args, model, cex, violated)
+        if code is not None:
+            return code
     if violated:
         print(f"replayed {len(cex.steps)} events: the last state violates {', '.join(violated)}")
         return EXIT_FINDINGS
@@ -545,6 +563,48 @@ def cmd_replay(args) -> int:
         return EXIT_FINDINGS
     print(f"replayed {len(cex.steps)} events: no invariant is violated at the end")
     return EXIT_OK
+
+
+def _replay_world(args, model, cex, violated: list[str]) -> int | None:
+    """Play the trace in ``--world``; an exit code if that decides it (3: the world got stuck)."""
+    from hexnet.errors import UsageError
+    from hexnet.run import make_world, write_outputs
+    from verify.world_replay import replay_in_world
+
+    events = [st.event for st in cex.steps]
+    out = args.out or os.path.splitext(args.trace)[0] + "-world"
+    try:
+        terrain = _terrain_for(args.terrain, args.seed, 6.0)
+        world = make_world(args.world, model.graph, terrain)
+        played = replay_in_world(model, events, world, settle_s=args.settle,
+                                 meta={"spec": model.graph.spec.name, "trace": os.path.basename(args.trace),
+                                       "world": args.world, "terrain": args.terrain, "seed": args.seed})
+        written = write_outputs(played.result, out, terrain=terrain, plots=not args.no_plots)
+    except UsageError as exc:
+        print(f"hexnet replay: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    m = played.result.metrics
+    print(f"\nin the {args.world} world ({args.terrain} terrain): {m['events_replayed']} of {m['events']} events "
+          f"in {m['sim_seconds']:.2f} s simulated")
+    for n, t, how in played.confirmed:
+        print(f"  {n:3d}. at {t:6.2f} s  {cex.steps[n - 1].text}: {how}")
+    print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
+    if played.stuck:
+        n, text = played.stuck
+        print(f"the world never made event {n} ({text}) happen: the replay is inconclusive")
+        return EXIT_INCONCLUSIVE
+    seen = played.violated
+    for r in played.result.records:
+        print(f"  the runtime monitor flags {r.name} ({r.text}) at {r.t:.2f} s, margin {r.margin:.3f} m")
+    if m["tipped_over"]:
+        print("  the robot tipped over")
+    wanted = [v for v in violated if v in {c.name for c in model.inv.compiled}]
+    if wanted and all(v in seen for v in wanted):
+        print(f"the world reproduces the violation of {', '.join(wanted)}")
+    elif wanted:
+        print(f"the world did not reproduce {', '.join(v for v in wanted if v not in seen)} "
+              "(the model's abstract state violates it; the robot's sensors did not show it)")
+    return None
 
 
 def cmd_export(args) -> int:
