@@ -6,6 +6,7 @@ Everything is seeded; wall-clock figures appear only under the ``timing`` key of
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import random
@@ -153,57 +154,65 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
         if text is None:
             text = texts[e] = e.describe(graph)
         return text
-    for n in range(n_ticks):
-        while pending and pending[0][0] * 60 <= ex.time + 1e-9:
-            _m, g = pending.pop(0)
-            for k in ex.sem.raisers:
-                ex.set_param(ex.sem.node_ids[k], "gait", g)
-        if crumble_rate:
-            p = crumble_rate * ex.dt / 60.0
-            gone = False  # a foothold crumbled in this tick: the network has not sensed it yet
-            for leg in range(robot.legs):
-                if ex.state.phase[leg] is Phase.SUPPORT and faults.random() < p and not gone \
-                        and _crumble_allowed(ex, robot.neighbours(leg)):
-                    if world.crumble(leg):
-                        crumbles += 1
-                        gone = True
-                        ex.sensors = world.sense()
-        s = ex.tick()
-        x = s.body.position[0]
-        bumps += len(ex.bumps_now)
-        # Reflex timing (paper, section 2.2): from the bump until the body has stopped and the
-        # leg's reference has started to rise (the controller's reaction), and until the foot
-        # itself has risen (which a leg at the top of its reach may not manage at once).
-        for leg in ex.bumps_now:
-            pending_bumps.append((ex.time, leg, ex.feet[leg][2], s.legs[leg].foot_world[2], False))
-        still = []
-        for tb, leg, ref0, z0, reacted in pending_bumps:
-            stopped = x - last_x < still_step
-            if not reacted and stopped and ex.feet[leg][2] > ref0 + 1e-4:
-                reactions.append(ex.time - tb)
-                reacted = True
-            if stopped and s.legs[leg].foot_world[2] > z0 + 1e-4 or ex.time - tb >= 10.0:
-                rises.append(ex.time - tb)
-                if not reacted:
-                    reactions.append(ex.time - tb)  # never reacted within 10 s: counted as such
-            else:
-                still.append((tb, leg, ref0, z0, reacted))
-        pending_bumps = still
-        last_x = x
-        min_margin = min(min_margin, s.body.margin)
-        phase = ex.state.phase
-        if phase is not last_phase:
-            last_phase, phase_ints = phase, tuple([int(p) for p in phase])
-        legs = s.legs
-        trace.append(Tick(ex.time, s.body.position, s.body.pitch, s.body.roll,
-                          tuple([leg.foot_world for leg in legs]), phase_ints,
-                          tuple([leg.contact for leg in legs]), s.body.margin, _gait_of(ex),
-                          tuple([describe(e) for e in ex.events]) if ex.events else (), tuple(ex.bumps_now)))
-        if progress is not None and n % 200 == 0:
-            progress((n + 1) / n_ticks)
-        if s.body.tipped:
-            tipped = True
-            break
+    # The cyclic garbage collector is paused while walking: a tick makes no cycles (a 30-minute walk
+    # leaves a few hundred cyclic objects), but the collector would scan the growing trace again and again.
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        for n in range(n_ticks):
+            while pending and pending[0][0] * 60 <= ex.time + 1e-9:
+                _m, g = pending.pop(0)
+                for k in ex.sem.raisers:
+                    ex.set_param(ex.sem.node_ids[k], "gait", g)
+            if crumble_rate:
+                p = crumble_rate * ex.dt / 60.0
+                gone = False  # a foothold crumbled in this tick: the network has not sensed it yet
+                for leg in range(robot.legs):
+                    if ex.state.phase[leg] is Phase.SUPPORT and faults.random() < p and not gone \
+                            and _crumble_allowed(ex, robot.neighbours(leg)):
+                        if world.crumble(leg):
+                            crumbles += 1
+                            gone = True
+                            ex.sensors = world.sense()
+            s = ex.tick()
+            x = s.body.position[0]
+            bumps += len(ex.bumps_now)
+            # Reflex timing (paper, section 2.2): from the bump until the body has stopped and the
+            # leg's reference has started to rise (the controller's reaction), and until the foot
+            # itself has risen (which a leg at the top of its reach may not manage at once).
+            for leg in ex.bumps_now:
+                pending_bumps.append((ex.time, leg, ex.feet[leg][2], s.legs[leg].foot_world[2], False))
+            still = []
+            for tb, leg, ref0, z0, reacted in pending_bumps:
+                stopped = x - last_x < still_step
+                if not reacted and stopped and ex.feet[leg][2] > ref0 + 1e-4:
+                    reactions.append(ex.time - tb)
+                    reacted = True
+                if stopped and s.legs[leg].foot_world[2] > z0 + 1e-4 or ex.time - tb >= 10.0:
+                    rises.append(ex.time - tb)
+                    if not reacted:
+                        reactions.append(ex.time - tb)  # never reacted within 10 s: counted as such
+                else:
+                    still.append((tb, leg, ref0, z0, reacted))
+            pending_bumps = still
+            last_x = x
+            min_margin = min(min_margin, s.body.margin)
+            phase = ex.state.phase
+            if phase is not last_phase:
+                last_phase, phase_ints = phase, tuple([int(p) for p in phase])
+            legs = s.legs
+            trace.append(Tick(ex.time, s.body.position, s.body.pitch, s.body.roll,
+                              tuple([leg.foot_world for leg in legs]), phase_ints,
+                              tuple([leg.contact for leg in legs]), s.body.margin, _gait_of(ex),
+                              tuple([describe(e) for e in ex.events]) if ex.events else (), tuple(ex.bumps_now)))
+            if progress is not None and n % 200 == 0:
+                progress((n + 1) / n_ticks)
+            if s.body.tipped:
+                tipped = True
+                break
+    finally:
+        if collecting:
+            gc.enable()
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(1.0)

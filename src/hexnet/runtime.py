@@ -160,6 +160,7 @@ class Executor:
         self._senses: dict[tuple[Percept, int], Event] = {}
         self._steps: dict[tuple[NetState, Event], NetState] = {}  # memo of the semantics' step
         self._blocked_for: tuple = (None, None, [])  # (sensors, phases, blocked legs) last computed
+        self._verdicts: dict[NetState, list[Violation]] = {}  # memo of the invariants' violations
 
     # -- parameters (the planners' seam) ---------------------------------------------------------
     def param(self, k: int, name: str) -> float:
@@ -425,8 +426,13 @@ class Executor:
     def _monitor(self, s: Sensors) -> None:
         if self.state is self._monitored:
             return  # no event this tick: the invariants' verdicts cannot have changed
-        self._monitored = self.state
-        now = self.invariants.violations(self.state)
+        self._monitored = state = self.state
+        now = self._verdicts.get(state)  # the invariants are a pure function of the state
+        if now is None:
+            now = self.invariants.violations(state)
+            if len(self._verdicts) >= STEP_MEMO:
+                self._verdicts.clear()
+            self._verdicts[state] = now
         for v in now:
             key = (v.name, v.text)
             if key in self._seen_violation:
@@ -515,7 +521,8 @@ def _posture(ctx: _Ctx, k: int, axis: str) -> None:
         return
     gain = POSTURE_GAIN * ctx.dt
     if axis == "clearance":
-        ext = sum(-s.legs[leg].foot[2] for leg in planted) / len(planted)
+        legs = s.legs
+        ext = sum([-legs[leg].foot[2] for leg in planted]) / len(planted)
         err = ex.param(k, "desired_clearance") - ext
         for f in ctx.feet:  # every leg, supporting or not (paper, section 2.2)
             f[2] -= gain * err
