@@ -4,8 +4,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import multiprocessing
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Callable, Sequence
 
 from hexnet.errors import UsageError
 from hexnet.geometry import envelope_margin
@@ -117,6 +122,9 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
     unknown = [p for p in wanted if p not in known]
     if unknown:
         raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
+    t0 = time.perf_counter()
+    # The gait-switching search is independent of the main one: on a second core it runs alongside.
+    switching = _alongside(_gait_switching, graph, options) if "gait-switching" in wanted else None
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
                   reduce=options.reduce)
     liveness = "every-leg-recovers" in wanted
@@ -138,8 +146,8 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
     if "gait-cycles" in wanted:
         res, extra["gaits"] = _gait_cycles(graph, options)
         results.append(dataclasses.replace(res, doc=known["gait-cycles"]))
-    if "gait-switching" in wanted:
-        results.append(dataclasses.replace(_gait_switching(graph, options), doc=known["gait-switching"]))
+    if switching is not None:
+        results.append(dataclasses.replace(switching(), doc=known["gait-switching"]))
     verdict = overall(results)
     assumptions = list(model.environment.assumptions())
     assumptions.append("messages in flight may be overtaken by " + (
@@ -153,7 +161,26 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
                 "bytes_per_state": _bytes_per_state(ex), "reduced": options.reduce,
                 "symmetry": _symmetry_report(model, liveness)}
     return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
-                   "native", assumptions, stability(model, ex), coverage, ex.seconds, extra)
+                   "native", assumptions, stability(model, ex), coverage, time.perf_counter() - t0, extra)
+
+
+def _alongside(fn: Callable, *args) -> Callable[[], object]:
+    """Start ``fn(*args)`` in a forked process when a second core is free; returns a call that awaits it.
+
+    Inline where forking is not the platform's safe default (macOS, Windows) or there is one core.
+    """
+    if not (sys.platform.startswith("linux") and len(os.sched_getaffinity(0)) > 1):
+        result = fn(*args)
+        return lambda: result
+    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork"))
+    future = pool.submit(fn, *args)
+
+    def wait():
+        try:
+            return future.result()
+        finally:
+            pool.shutdown()
+    return wait
 
 
 def overall(results: Sequence[PropertyResult]) -> str:
