@@ -435,6 +435,7 @@ class KinematicWorld:
         self._shares: list[float] = []
         self._fit_key: tuple | None = None  # inputs of the last posture fit that left the pose as it is
         self._lifted: list[int] = []  # feet released in the current inner step
+        self._world_feet: list[Vec3 | None] = [None] * n  # the last world position tuple reported per foot
         self._update_joints(range(n))
         self._statics()
         self._loads()
@@ -963,11 +964,15 @@ class KinematicWorld:
         legs = []
         add = legs.append
         make = _leg_sensors
-        for q, fb, x, y, z, h, f, p, c, b, a in zip(self._joints, self._foot_b, self._fx, self._fy, self._fz,
-                                                    self._surf, self._force, self._planted, self._contact,
-                                                    self._bump, self._limit):
+        world = self._world_feet  # a foot that has not moved keeps its position tuple (the trace shares it)
+        for i, (q, fb, x, y, z, h, f, p, c, b, a) in enumerate(zip(
+                self._joints, self._foot_b, self._fx, self._fy, self._fz, self._surf, self._force, self._planted,
+                self._contact, self._bump, self._limit)):
             touch = p or c
-            add(make(q, fb, (x, y, z), f, touch, b, a, 0.0 if touch else z - h))
+            w = world[i]
+            if w is None or w[0] is not x or w[1] is not y or w[2] is not z:
+                w = world[i] = (x, y, z)
+            add(make(q, fb, w, f, touch, b, a, 0.0 if touch else z - h))
         body = BodySensors((self._x, self._y, self._z), self._roll, self._pitch, self._margin, self._tipped)
         return Sensors(self._time, tuple(legs), body)
 

@@ -42,15 +42,26 @@ class Tick:
                 "contact": [int(c) for c in self.contact], "margin": r(self.margin), "gait": self.gait,
                 "events": list(self.events), "bumps": list(self.bumps)}
 
-    def to_line(self) -> str:
+    def to_line(self, cache: dict | None = None) -> str:
         """``json.dumps(self.to_json(), sort_keys=True)``, byte for byte, without building the dict.
 
         Written out by hand because a long run writes tens of thousands of ticks; a test holds
-        it to the ``json`` module's output.
+        it to the ``json`` module's output. ``cache`` (a dict shared by the lines of one trace)
+        remembers how each foot position tuple was spelled.
         """
         body, feet = self.body, self.feet
-        nums = [repr(round(v, 4)) for v in (*body, *[v for f in feet for v in f], self.margin, self.pitch, self.roll)]
+        nums = [repr(round(v, 4)) for v in (*body, self.margin, self.pitch, self.roll)]
         nums.append(repr(round(self.t, 3)))
+        for f in feet:
+            # A foot that has not moved is often the very tuple of the tick before: spelled once.
+            seen = cache.get(id(f)) if cache is not None else None
+            if seen is not None and seen[0] is f:
+                nums.extend(seen[1])
+                continue
+            text = [repr(round(v, 4)) for v in f]
+            if cache is not None:
+                cache[id(f)] = (f, text)  # keeps f alive, so its id is not reused meanwhile
+            nums.extend(text)
         if "n" in "".join(nums):  # inf or nan: json spells them differently
             return json.dumps(self.to_json(), sort_keys=True)
         template = _TEMPLATES.get(len(feet))
@@ -59,11 +70,10 @@ class Tick:
             template = _TEMPLATES[len(feet)] = (
                 '{"body": [%s, %s, %s], "bumps": [%s], "contact": [%s], "events": [%s], "feet": [' + legs
                 + '], "gait": %s, "margin": %s, "phase": [%s], "pitch": %s, "roll": %s, "t": %s}')
-        n = len(nums)
         return template % (nums[0], nums[1], nums[2], ", ".join([str(int(b)) for b in self.bumps]),
                            ", ".join(["1" if c else "0" for c in self.contact]),
-                           ", ".join(map(_quote, self.events)), *nums[3:n - 4], _quote(self.gait), nums[n - 4],
-                           ", ".join([str(int(p)) for p in self.phase]), nums[n - 3], nums[n - 2], nums[n - 1])
+                           ", ".join(map(_quote, self.events)), *nums[7:], _quote(self.gait), nums[3],
+                           ", ".join([str(int(p)) for p in self.phase]), nums[4], nums[5], nums[6])
 
     @staticmethod
     def from_json(d: dict) -> Tick:
@@ -91,7 +101,8 @@ class Trace:
         header = {"legs": self.legs, "left": list(self.left), "right": list(self.right), "dt": self.dt,
                   "meta": self.meta}
         fh.write(json.dumps({"header": header}, sort_keys=True) + "\n")
-        lines = [tick.to_line() for tick in self.ticks]
+        cache: dict = {}
+        lines = [tick.to_line(cache) for tick in self.ticks]
         if lines:
             fh.write("\n".join(lines) + "\n")
 
