@@ -31,6 +31,9 @@ demo: $(STAMP)
 	@echo "demo: a seeded bug (tests/specs/mutants/no_support.yaml) and its counterexample:"
 	$(BIN)/hexnet check tests/specs/mutants/no_support.yaml --property adjacent-never-both-free \
 	    --trace-out $(OUT)/cex.json --trace-plot $(OUT)/cex.png; test $$? -eq 1
+	@echo "demo: the same counterexample played on the kinematic robot (the runtime monitor flags it too):"
+	$(BIN)/hexnet replay $(OUT)/cex.json --world kinematic --out $(OUT)/cex-world > $(OUT)/cex-world.txt; \
+	    rc=$$?; tail -4 $(OUT)/cex-world.txt; test $$rc -eq 1
 	$(BIN)/hexnet graph spec/hexapod.yaml -o $(OUT)/hexapod.svg
 	$(BIN)/hexnet graph spec/hexapod.yaml -o $(OUT)/hexapod.png
 	$(BIN)/hexnet graph spec/hexapod.yaml -o $(OUT)/hexapod.mmd
@@ -38,7 +41,7 @@ demo: $(STAMP)
 	$(BIN)/hexnet terrain --preset rough --seed 7 --size 14x3 --out $(OUT)/terrain
 	$(BIN)/hexnet run spec/hexapod.yaml --terrain rough --seed 7 --gait wave --minutes 15 --out $(OUT)/walk
 	@echo "demo: verdicts above (JSON in $(OUT)/check-hexapod.json), the mutant's counterexample in $(OUT)/cex.json"
-	@echo "      and $(OUT)/cex.png (replay it: $(BIN)/hexnet replay $(OUT)/cex.json);"
+	@echo "      and $(OUT)/cex.png, played on the robot in $(OUT)/cex-world/;"
 	@echo "      diagrams in $(OUT)/ (hexapod.svg, hexapod.png, hexapod.mmd, dante2.svg);"
 	@echo "      a 15-minute blind wave walk over rough terrain in $(OUT)/walk/ (metrics.json, trace.jsonl,"
 	@echo "      leg_heights.png, basogram.png, footfalls.png); the terrain alone in $(OUT)/terrain/"
