@@ -159,6 +159,7 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
     coverage = {"complete": ex.complete, "stopped_by": ex.stopped_by, "frontier": ex.frontier,
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
                 "bytes_per_state": _bytes_per_state(ex), "reduced": options.reduce,
+                "stored_bytes_per_state": round(ex.stored_bytes / ex.states) if ex.states else None,
                 "symmetry": _symmetry_report(model, liveness)}
     return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
                    "native", assumptions, stability(model, ex), coverage, time.perf_counter() - t0, extra)

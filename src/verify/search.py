@@ -8,6 +8,7 @@ states. Counterexamples are rebuilt by replaying the parent chain's events.
 
 from __future__ import annotations
 
+import sys
 import time
 import tracemalloc
 from array import array
@@ -62,6 +63,7 @@ class Exploration:
     index: dict[bytes, int] | None = None  # state key -> index, when the graph is kept
     bump_response: int = 0
     peak_bytes: int = 0
+    stored_bytes: int = 0
     seconds: float = 0.0
 
 
@@ -173,6 +175,10 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
         out.complete, out.stopped_by = False, "memory"
     out.states = len(seen)
     out.index = index
+    if seen:  # what the visited states cost: the table, one digest each, and the parent/event arrays
+        one = next(iter(seen))
+        out.stored_bytes = (sys.getsizeof(seen) + len(seen) * sys.getsizeof(one)
+                            + len(out.parent) * out.parent.itemsize + len(out.via) * out.via.itemsize)
     out.depth = depth
     out.seconds = time.perf_counter() - t0
     if tracing:
