@@ -2,7 +2,9 @@
 
 Usage: python bench/run.py [--minutes 30] [--terrain rough] [--gait wave] [--runs 3].
 Reports the process wall time, the simulated time, their ratio, and the executor versus
-world shares the run itself measures (metrics.json, under "timing").
+world shares the run itself measures (metrics.json, under "timing"). On a machine shared with
+other work the wall time says more about the neighbours than about hexnet, so the process's CPU
+time (user + system, from getrusage) and the ratio it gives are reported beside it.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -27,23 +30,29 @@ def main() -> int:
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--spec", default="spec/hexapod.yaml")
     args = ap.parse_args()
-    walls, inner = [], []
+    walls, cpus, inner = [], [], []
     with tempfile.TemporaryDirectory() as out:
         for _ in range(args.runs):
             cmd = [sys.executable, "-m", "hexnet", "run", args.spec, "--terrain", args.terrain, "--gait", args.gait,
                    "--minutes", str(args.minutes), "--no-plots", "--out", out]
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
             subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
             walls.append(time.perf_counter() - start)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
             with open(os.path.join(out, "metrics.json"), encoding="utf-8") as fh:
                 inner.append(json.load(fh))
     wall = statistics.median(walls)
+    cpu = statistics.median(cpus)
     sim_s = args.minutes * 60
     last = inner[-1]
     print(json.dumps({
         "benchmark": "run", "spec": args.spec, "terrain": args.terrain, "gait": args.gait,
         "sim_minutes": args.minutes, "runs": args.runs, "ticks": last["ticks"], "distance_m": last["distance_m"],
         "timing": {"process_wall_s_median": round(wall, 3), "real_time_factor": round(sim_s / wall, 1),
+                   "process_wall_s_best": round(min(walls), 3), "real_time_factor_best": round(sim_s / min(walls), 1),
+                   "process_cpu_s_median": round(cpu, 3), "real_time_factor_cpu": round(sim_s / cpu, 1),
                    "us_per_tick": round(wall / last["ticks"] * 1e6, 1),
                    "executor_share": last["timing"]["executor_share"], "world_share": last["timing"]["world_share"]},
         "target": {"real_time_factor": 500, "met": sim_s / wall >= 500},
