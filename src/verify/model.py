@@ -123,6 +123,8 @@ class Model:
         self._pick_tracked = _picker(self._tracked)
         self._memo: dict[object, int] = {}
         self._mems: list[tuple] = []
+        self._verdicts: dict[tuple, list] = {}
+        self._mem_by_id: dict[int, tuple[tuple, int]] = {}
         self._chan_code, self._chans = _chan_codes(sem.capacity)
         self.sem.acts_cache_limit = 4096  # stored states, not cached activations, should own the memory
         self._base = self.initial().net  # sliced registers keep their initial values throughout
@@ -218,6 +220,17 @@ class Model:
             out.append(ev)
         return out
 
+    def violations(self, net: NetState) -> list:
+        """``Invariants.violations`` of ``net``, remembered: invariants read only activations, phases,
+        bumps and memories, which many states share."""
+        key = (self.sem.activations(net), net.phase, net.bump, self._mem_index(net.mem))
+        found = self._verdicts.get(key)
+        if found is None:
+            if len(self._verdicts) > 100_000:
+                self._verdicts.clear()
+            found = self._verdicts[key] = self.inv.violations(net)
+        return found
+
     def _slip_allowed(self, net: NetState, acts: tuple[bool, ...], leg: int) -> bool:
         sem = self.sem
         selected = {i for k in sem.raisers for i in net.mem[k].group}  # type: ignore[union-attr]
@@ -288,10 +301,7 @@ class Model:
         never observed.
         """
         net = state.net
-        mem = self._memo.get(net.mem)
-        if mem is None:
-            mem = self._memo[net.mem] = len(self._mems)
-            self._mems.append(net.mem)
+        mem = self._mem_index(net.mem)
         head = bytes(map(_PHASE_CODE.__getitem__, net.phase)) + bytes(net.bump) + mem.to_bytes(4, "little")
         if self._chan_code is None:  # FIFOs too long for one byte each
             return head + marshal.dumps((self._pick(net.regs), self._pick(net.out), self._pick(net.chans),
@@ -301,6 +311,20 @@ class Model:
         if state.ages:  # each FIFO's ages, as many as it holds messages (at most max_delay <= 64)
             raw += bytes(a for ages in state.ages for a in ages)
         return raw
+
+    def _mem_index(self, mem: tuple) -> int:
+        """The number of a memory tuple in the table; by identity first (hashing memories is slow)."""
+        hit = self._mem_by_id.get(id(mem))
+        if hit is not None and hit[0] is mem:
+            return hit[1]
+        k = self._memo.get(mem)
+        if k is None:
+            k = self._memo[mem] = len(self._mems)
+            self._mems.append(mem)
+        if len(self._mem_by_id) > 50_000:
+            self._mem_by_id.clear()
+        self._mem_by_id[id(mem)] = (mem, k)
+        return k
 
     def decode(self, raw: bytes) -> ModelState:
         """The state :meth:`encode` wrote ``raw`` for."""
@@ -378,12 +402,7 @@ class Model:
     def _image_mem_id(self, auto, mem_id: int) -> int:
         from verify.symmetry import image_memories
 
-        mem = image_memories(self, auto, self._mems[mem_id])
-        k = self._memo.get(mem)
-        if k is None:
-            k = self._memo[mem] = len(self._mems)
-            self._mems.append(mem)
-        return k
+        return self._mem_index(image_memories(self, auto, self._mems[mem_id]))
 
     def key(self, state: ModelState) -> bytes:
         """The state as a 16-byte BLAKE2b digest of :meth:`encode` (hash compaction).

@@ -209,7 +209,7 @@ def _over_budget(budget: Budget, out: Exploration, t0: float, states: int) -> st
 
 
 def _observe(model: Model, out: Exploration, i: int, s: ModelState, depth: int) -> None:
-    for v in model.inv.violations(s.net):
+    for v in model.violations(s.net):
         key = v.name
         if key not in out.findings:
             out.findings[key] = Finding(v.name, v.text, i, depth)
