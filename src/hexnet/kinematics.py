@@ -606,8 +606,9 @@ class KinematicWorld:
             self._settle(support)
         # 1. Body motion.
         v = self._body_speed
+        fresh = False  # the statics hold for the final pose (the body moved and nothing planted since)
         if v != 0.0 and len(support) >= 3:
-            self._move_body(v * dt, support)
+            fresh = self._move_body(v * dt, support)
         # 2. Swing.
         press = self._press
         arrived = []
@@ -647,7 +648,7 @@ class KinematicWorld:
             if not self._reach[i]:
                 self._limit[i] = True
         # 5. Loads and 6. stability.
-        m = self._statics()
+        m = self._margin if fresh and not changed else self._statics()
         self._loads()
         if m < 0 or len(support) < 3:
             self._tipped = True
@@ -656,8 +657,8 @@ class KinematicWorld:
             if press[i] > self.bump_force:
                 self._bump[i] = True
 
-    def _move_body(self, d: float, support: list[int]) -> None:
-        """Translate the body by ``d`` along x if the planted feet allow it (step 1)."""
+    def _move_body(self, d: float, support: list[int]) -> bool:
+        """Translate the body by ``d`` along x if the planted feet allow it (step 1); True if it moved."""
         if self._frame_walker and len({self._frame_of[i] for i in support}) > 1:
             counts = [0, 0]
             for i in support:
@@ -665,7 +666,7 @@ class KinematicWorld:
             blockers = [i for i in support if counts[self._frame_of[i]] <= counts[1 - self._frame_of[i]]]
             for i in blockers:
                 self._limit[i] = True
-            return
+            return False
         x0 = self._x
         self._x = X = x0 + d
         blocked = []
@@ -689,14 +690,15 @@ class KinematicWorld:
             self._x = x0
             for i in blocked:
                 self._limit[i] = True
-            return
+            return False
         if self._statics() < 0:
             self._x = x0
-            return
+            return False
         for i, fb, joints, ok in trial:
             self._foot_b[i] = fb
             self._joints[i] = joints
             self._reach[i] = ok
+        return True
 
     def _swing(self, i: int, dt: float) -> bool:
         """Move unplanted foot ``i`` towards its target (step 2); True if it reached the target."""
