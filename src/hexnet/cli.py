@@ -227,6 +227,10 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("path", help="the spec file")
     export.add_argument("-o", "--output", help="output file (default: stdout)")
     export.set_defaults(func=cmd_export)
+
+    from hexnet.testing.fuzzcmd import add_parser as add_fuzz  # light: the campaign loads when it runs
+
+    add_fuzz(sub)
     return p
 
 

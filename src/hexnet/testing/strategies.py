@@ -18,7 +18,9 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-__all__ = ["adjacencies", "spec_documents", "spec_texts", "specs", "to_yaml", "mutations", "MUTATIONS"]
+__all__ = ["adjacencies", "spec_documents", "spec_texts", "specs", "to_yaml", "mutations", "MUTATIONS",
+           "network_mutations", "NETWORK_MUTATIONS", "terrains", "delay_schedules", "fault_plans",
+           "gait_schedules", "scenarios"]
 
 
 @st.composite
@@ -209,3 +211,177 @@ def mutations(draw, doc: dict[str, Any] | None = None) -> tuple[str, dict[str, A
     else:
         doc["gaits"]["wave"].append([doc["robot"]["legs"] + draw(st.integers(0, 3))])
     return kind, doc
+
+
+NETWORK_MUTATIONS = ("drop_link", "swap_kind", "drop_condition")
+"""The kinds of edit :func:`network_mutations` makes: each leaves a spec that loads."""
+
+
+@st.composite
+def network_mutations(draw, doc: dict[str, Any] | None = None) -> tuple[str, dict[str, Any]]:
+    """A (description, document) pair: a valid document with one link changed, still a valid spec.
+
+    ``drop_link`` removes a link, ``swap_kind`` turns an inhibit into an exhibit or back,
+    ``drop_condition`` removes a link's ``when`` (it is then enabled whenever its sender is
+    active). These are the seeded bugs of ``tests/specs/mutants`` drawn at random: a test can
+    check that its property notices them.
+    """
+    doc = json.loads(json.dumps(doc if doc is not None else draw(spec_documents())))
+    links = doc["links"]
+    kind = draw(st.sampled_from(NETWORK_MUTATIONS))
+    if kind == "drop_condition" and not any("when" in link for link in links):
+        kind = "drop_link"
+    if kind == "drop_condition":
+        k = draw(st.sampled_from([i for i, link in enumerate(links) if "when" in link]))
+        del links[k]["when"]
+    else:
+        k = draw(st.integers(0, len(links) - 1))
+        if kind == "drop_link":
+            del links[k]
+        else:
+            links[k]["kind"] = "exhibit" if links[k]["kind"] == "inhibit" else "inhibit"
+    return f"{kind} #{k}", doc
+
+
+# -- walks: terrains, message timing, faults, gait switches ----------------------------------------
+
+def _tenths(lo: float, hi: float) -> st.SearchStrategy[float]:
+    """Readable times: multiples of 0.1 s from ``lo`` to ``hi`` (shrinking towards ``lo``)."""
+    return st.integers(int(round(lo * 10)), max(int(round(lo * 10)), int(round(hi * 10)))).map(lambda n: n / 10)
+
+
+@st.composite
+def terrains(draw, presets: tuple[str, ...] | None = None, size: tuple[float, float] = (4.0, 2.0)):
+    """A :class:`~hexnet.testing.scenario.TerrainSpec`: a preset, a seed and its parameters.
+
+    Rough presets draw Moore's law parameters (``alpha`` in [-3.0, -2.3], ``beta`` about the
+    fitted 0.013, ``density`` 1 to 5); slopes a grade of -10 to 10 degrees; steps a height of
+    up to 8 cm. Shrinks to flat terrain with seed 0.
+    """
+    from hexnet.testing.scenario import TerrainSpec
+
+    presets = presets or ("flat", "rough", "slope", "step", "rough-slope", "rough-step")
+    preset = draw(st.sampled_from(presets))
+    seed = draw(st.integers(0, 10_000))
+    params: dict[str, float] = {}
+    if "rough" in preset and draw(st.booleans()):
+        params["alpha"] = draw(st.sampled_from([-2.66, -2.3, -3.0]))
+        params["beta"] = draw(st.sampled_from([0.013, 0.008, 0.02]))
+        params["density"] = draw(st.sampled_from([5.0, 1.0, 2.0]))
+    if "slope" in preset:
+        params["slope_deg"] = float(draw(st.integers(-10, 10)))
+        params["slope_start"] = 1.5
+    if "step" in preset:
+        params["step_height"] = draw(st.sampled_from([0.04, 0.02, 0.06, 0.08]))
+        params["step_at"] = 1.5
+    return TerrainSpec(preset, seed, tuple(size), tuple(sorted(params.items())))
+
+
+@st.composite
+def delay_schedules(draw, seconds: float = 30.0, max_delay: float = 0.05, max_loss: float = 0.2,
+                    max_windows: int = 3):
+    """Message timing over a walk: a tuple of :class:`~hexnet.testing.scenario.DelayWindow`, the
+    first starting at 0 s. Each window draws a delay bound up to ``max_delay`` seconds and a loss
+    probability up to ``max_loss`` (a lost transmission is resent a control period later).
+    Shrinks to one window of no delay and no loss.
+    """
+    from hexnet.testing.scenario import DelayWindow
+
+    bounds = sorted({0.0, max_delay, max_delay / 2, max_delay / 5})
+    losses = sorted({0.0, max_loss, max_loss / 2})
+
+    def window(start: float) -> DelayWindow:
+        return DelayWindow(start, draw(st.sampled_from(bounds)), draw(st.sampled_from(losses)), 0.05)
+
+    starts = draw(st.lists(_tenths(0.1, seconds), max_size=max_windows - 1, unique=True))
+    return tuple(window(t) for t in [0.0] + sorted(starts))
+
+
+def _planner_calls(graph, gaits=None) -> list[tuple[str, str, list]]:
+    """The set_param calls a planner may make on ``graph``: gaits, lift heights, body speeds in range."""
+    calls = []
+    gaits = sorted(gaits) if gaits is not None else sorted({g.name for g in graph.gaits} | {"free"})
+    for b in graph.spec.behaviors:
+        for p in b.params:
+            if b.kind == "raise_legs" and p.name == "gait":
+                calls.append((b.name, "gait", gaits))
+            elif p.name in ("lift_height", "body_speed") and p.range is not None:
+                lo, hi = p.range
+                d = float(p.default)
+                values = sorted({round(v, 3) for v in (d, d * 0.5, d * 1.5) if lo <= v <= hi and v > 0})
+                if values:
+                    calls.append((b.name, p.name, values))
+    return calls
+
+
+@st.composite
+def fault_plans(draw, graph, seconds: float = 30.0, kinds: tuple[str, ...] | None = None, max_faults: int = 8,
+                gaits: tuple[str, ...] | None = None):
+    """A tuple of :class:`~hexnet.testing.scenario.Fault` for ``graph`` (a compiled network) over a walk.
+
+    Slips leave the foot 1 cm up; crumbling footholds 5 to 20 cm (a broken rock); dropouts and
+    stuck servos last 0.1 to 2 s; a late planner's ``set_param`` (a gait, a lift height or a body
+    speed within its spec range; a gait among ``gaits``, default every gait) lands 0.1 to 3 s late.
+    A *late planner* stands in for the planners of issue 6, which do not exist yet: their seam is
+    ``Executor.set_param``. Shrinks to no faults.
+    """
+    from hexnet.testing.scenario import FAULT_KINDS, Fault
+
+    kinds = tuple(kinds) if kinds is not None else FAULT_KINDS
+    calls = _planner_calls(graph, gaits)
+    if not calls:
+        kinds = tuple(k for k in kinds if k != "late_planner")
+    if not kinds:
+        return ()
+    legs = graph.legs
+    faults = []
+    for _ in range(draw(st.integers(0, max_faults))):
+        kind = draw(st.sampled_from(kinds))
+        t = draw(_tenths(0.5, seconds))
+        if kind == "slip":
+            faults.append(Fault(kind, t, leg=draw(st.integers(0, legs - 1)), depth=0.01))
+        elif kind == "crumble":
+            faults.append(Fault(kind, t, leg=draw(st.integers(0, legs - 1)),
+                                depth=draw(st.sampled_from([0.05, 0.1, 0.15, 0.2]))))
+        elif kind in ("dropout", "stuck"):
+            faults.append(Fault(kind, t, leg=draw(st.integers(0, legs - 1)), duration=draw(_tenths(0.1, 2.0))))
+        else:
+            target, name, values = draw(st.sampled_from(calls))
+            faults.append(Fault(kind, t, duration=draw(_tenths(0.1, 3.0)), target=target, name=name,
+                                value=draw(st.sampled_from(values))))
+    return tuple(sorted(faults, key=lambda f: (f.t, f.kind, f.leg)))
+
+
+@st.composite
+def gait_schedules(draw, gaits: list[str] | tuple[str, ...], seconds: float = 30.0, max_switches: int = 3):
+    """Operator gait switches over a walk: a time-ordered tuple of
+    :class:`~hexnet.testing.scenario.GaitSwitch` among ``gaits``. Shrinks to no switch."""
+    from hexnet.testing.scenario import GaitSwitch
+
+    if not gaits:
+        return ()
+    switches = draw(st.lists(st.tuples(_tenths(0.5, seconds), st.sampled_from(sorted(gaits))),
+                             max_size=max_switches, unique_by=lambda s: s[0]))
+    return tuple(GaitSwitch(t, g) for t, g in sorted(switches))
+
+
+@st.composite
+def scenarios(draw, graph, *, faults: tuple[str, ...] | None = None, seconds: tuple[float, float] = (5.0, 30.0),
+              presets: tuple[str, ...] | None = None, gaits: tuple[str, ...] | None = None,
+              max_delay: float = 0.05, max_loss: float = 0.2):
+    """A whole :class:`~hexnet.testing.scenario.Scenario` for ``graph``: a walk of ``seconds``
+    (a range), a terrain, delay windows, a fault plan of the ``faults`` kinds and gait switches.
+
+    ``gaits`` (default: every gait of the spec and ``free``) are the starting and switched-to
+    gaits. Shrinks to a 5 s walk on flat ground with no delay, no fault and no switch.
+    """
+    from hexnet.testing.scenario import Scenario
+
+    length = draw(_tenths(*seconds))
+    gaits = tuple(gaits) if gaits is not None else tuple(sorted({g.name for g in graph.gaits} | {"free"}))
+    start = draw(st.none() | st.sampled_from(gaits))
+    terrain = draw(terrains(presets, size=(max(4.0, 1.5 + 0.12 * length), 2.0)))
+    return Scenario(seconds=length, seed=draw(st.integers(0, 2**16)), gait=start, terrain=terrain,
+                    delays=draw(delay_schedules(length, max_delay, max_loss)),
+                    faults=draw(fault_plans(graph, length, faults, gaits=gaits)),
+                    switches=draw(gait_schedules(gaits, length)))
