@@ -61,6 +61,36 @@ def _assignment(text: str) -> tuple[str, str, object]:
     return behavior.strip(), param.strip(), parsed
 
 
+def _set_at(text: str) -> tuple[float, str, str, object]:
+    minute, sep, rest = text.partition(":")
+    try:
+        if not sep:
+            raise ValueError
+        m = float(minute)
+        behavior, param, value = _assignment(rest)
+    except (ValueError, argparse.ArgumentTypeError):
+        raise argparse.ArgumentTypeError(f"expected MIN:BEHAVIOR.PARAM=VALUE, e.g. 3:free_leg.lift_height=0.2, "
+                                         f"not {text!r}") from None
+    return m, behavior, param, value
+
+
+def _planner_host(args, terrain):
+    """The planners and operator guidance of ``hexnet run`` (None when there are none)."""
+    from hexnet.planners import PLANNERS, OperatorSchedule, PlannerHost, make_planner
+
+    names: list[str] = []
+    for n in args.planner:
+        for name in (PLANNERS if n == "all" else [n]):
+            if name not in names:
+                names.append(name)
+    planners = [make_planner(n) for n in names]
+    if args.set_at:
+        planners.insert(0, OperatorSchedule(args.set_at))
+    if not planners:
+        return None
+    return PlannerHost(planners, terrain, sensing_range=args.sensing_range)
+
+
 def _codes(text: str) -> list[str]:
     return [c.strip().upper() for c in text.split(",") if c.strip()]
 
@@ -127,6 +157,13 @@ def build_parser() -> argparse.ArgumentParser:
                      help="switch gait at MIN simulated minutes (repeatable)")
     run.add_argument("--set", action="append", default=[], metavar="BEHAVIOR.PARAM=VALUE", type=_assignment,
                      help="override a behavior parameter, e.g. free_leg.lift_height=0.15 (repeatable)")
+    run.add_argument("--set-at", action="append", default=[], metavar="MIN:BEHAVIOR.PARAM=VALUE", type=_set_at,
+                     help="operator guidance: set a parameter at MIN simulated minutes, e.g. "
+                          "3:free_leg.lift_height=0.2 (repeatable; paper, Fig. 11)")
+    run.add_argument("--planner", action="append", default=[], metavar="NAME",
+                     help="guide the behaviors with a planner: step_height, gait, posture, or all (repeatable)")
+    run.add_argument("--sensing-range", type=float, default=1.5, metavar="M",
+                     help="how far ahead of the body (m) planners see the elevation grid (default 1.5)")
     run.add_argument("--minutes", type=float, default=10.0, help="simulated minutes (default 10)")
     run.add_argument("--control-hz", type=float, default=20.0, help="control rate in Hz (default 20)")
     run.add_argument("--mode", choices=("async", "sync"), default="async",
@@ -139,6 +176,22 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--video", metavar="OUT.mp4|OUT.gif",
                      help="record the walk (--world sim2d): .mp4 needs ffmpeg, .gif needs pillow")
     run.set_defaults(func=cmd_run)
+
+    rep = sub.add_parser("reproduce", help="regenerate the paper's evidence on seeded terrains; write a report",
+                         description="Run the paper's experiments on seeded Moore terrains: (a) the blind wave walk, "
+                         "(b) gait switching, (c) the same terrains with and without planners, (d) Dante II, (e) "
+                         "crawl and tetrapod gaits; write DIR/report.md, DIR/report.html (figures, paper versus "
+                         "ours) and DIR/results.json.",
+                         epilog="Exit 0 when every target is met, 1 when one is missed (the report says which), "
+                                "2 on bad input.")
+    rep.add_argument("--quick", action="store_true", help="3 seeds and short walks (a smoke test, minutes not hours)")
+    rep.add_argument("--seeds", type=int, default=None, metavar="N",
+                     help="terrain seeds 1..N for (c) (default 10, or 3 with --quick)")
+    rep.add_argument("--out", default="out/reproduce", metavar="DIR", help="output directory (default out/reproduce)")
+    rep.add_argument("--workers", type=int, default=1, metavar="N", help="walk in N processes (default 1)")
+    rep.add_argument("--spec", default="spec/hexapod.yaml", help="hexapod spec (default spec/hexapod.yaml)")
+    rep.add_argument("--dante", default="spec/dante2.yaml", help="Dante II spec (default spec/dante2.yaml)")
+    rep.set_defaults(func=cmd_reproduce)
 
     terrain = sub.add_parser("terrain", help="generate a terrain (Moore's rock model) and write it",
                              description="Generate terrain and write DIR/rocks.json, DIR/elevation.npy (with its "
@@ -363,13 +416,16 @@ def cmd_run(args) -> int:
         terrain = _terrain_for(args.terrain, args.seed, length)
         world = make_world(args.world, graph, terrain)
         recorder = _watch(world, args)
+        host = _planner_host(args, terrain)
         result = simulate(graph, world, minutes=args.minutes, gait=args.gait, switches=args.switch_at,
                           control_hz=args.control_hz, seed=args.seed, mode=Mode(args.mode), sets=args.set,
-                          crumble_rate=args.crumble_rate,
+                          crumble_rate=args.crumble_rate, planners=host,
                           progress=progress_bar(),
                           meta={"spec": graph.spec.name, "terrain": args.terrain, "seed": args.seed,
                                 "world": args.world, "mode": args.mode, "gait": args.gait,
-                                "switches": [list(s) for s in args.switch_at]})
+                                "switches": [list(s) for s in args.switch_at],
+                                **({"planners": args.planner, "set_at": [list(a) for a in args.set_at]}
+                                   if host is not None else {})})
         written = write_outputs(result, args.out, terrain=terrain, plots=not args.no_plots)
         if recorder is not None:
             written.append(recorder.close())
@@ -380,6 +436,9 @@ def cmd_run(args) -> int:
     print(f"walked {m['distance_m']:.2f} m in {m['sim_minutes']:.1f} min ({m['speed_m_per_min']:.3f} m/min), "
           f"{m['bumps']} bumps, min margin {m['min_stability_margin_m']:.3f} m, "
           f"{len(m['violations'])} violations{', TIPPED OVER' if m['tipped_over'] else ''}")
+    for name, p in m.get("planning", {}).get("planners", {}).items():
+        print(f"planner {name}: {p['decisions']} decisions in {p['calls']} calls"
+              + (f", retired ({p['retired']})" if p["retired"] else ""))
     print(f"wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
     return EXIT_FINDINGS if m["violations"] or m["tipped_over"] else EXIT_OK
 
@@ -397,6 +456,34 @@ def _watch(world, args):
     if args.view:
         LiveView(world)
     return VideoRecorder(world, args.video) if args.video else None
+
+
+def cmd_reproduce(args) -> int:
+    from hexnet.errors import UsageError
+    from hexnet.reproduce import reproduce
+    from hexnet.run import progress_bar
+
+    n = args.seeds if args.seeds is not None else (3 if args.quick else 10)
+    if n < 1:
+        print("hexnet reproduce: --seeds must be at least 1", file=sys.stderr)
+        return EXIT_INPUT
+    command = "hexnet reproduce" + (" --quick" if args.quick else "") + \
+        (f" --seeds {args.seeds}" if args.seeds is not None else "")
+    try:
+        res = reproduce(args.out, seeds=list(range(1, n + 1)), quick=args.quick, workers=args.workers,
+                        spec=args.spec, dante=args.dante, progress=progress_bar(), command=command)
+    except UsageError as exc:
+        print(f"hexnet reproduce: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    print(f"speed without planning {res['speed_without_planning_m_per_min']:.3f} m/min, with "
+          f"{res['speed_with_planning_m_per_min']:.3f} m/min (ratio {res['speed_ratio']:.2f}; paper 0.23, 0.47, 2.04); "
+          f"bumps/m {res['bumps_per_m_without']:.3f} -> {res['bumps_per_m_with']:.3f}; "
+          f"{res['violations']} violations, {res['tip_overs']} tip-overs; seeds {n}")
+    missed = [k for k, v in res["targets"].items() if not v["met"]]
+    if missed:
+        print(f"targets missed: {', '.join(missed)}")
+    print(f"report: {os.path.join(args.out, 'report.md')} (and report.html, results.json)")
+    return EXIT_FINDINGS if missed else EXIT_OK
 
 
 def cmd_terrain(args) -> int:

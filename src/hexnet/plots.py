@@ -535,12 +535,14 @@ def plot_all(trace: Trace, out_dir: str | os.PathLike[str], terrain: Any = None)
     """Write ``leg_heights.png``, ``basogram.png`` and ``footfalls.png`` into ``out_dir`` (created if missing).
 
     ``terrain`` is used for both the leg heights (its ``height``) and the footfalls image (its
-    ``elevation`` grid), where it has them.
+    ``elevation`` grid), where it has them. Planner decisions recorded in the trace's meta
+    (``planner_events``, see :func:`hexnet.run.simulate`) are drawn on the leg heights.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     height_terrain = terrain if terrain is not None and callable(getattr(terrain, "height", None)) else None
     grid_terrain = terrain if terrain is not None and hasattr(terrain, "elevation") else None
-    return [plot_leg_heights(trace, out / "leg_heights.png", terrain=height_terrain),
+    events = [(float(t), str(text)) for t, text in trace.meta.get("planner_events", ())]
+    return [plot_leg_heights(trace, out / "leg_heights.png", terrain=height_terrain, planner_events=events),
             plot_basogram(trace, out / "basogram.png"),
             plot_footfalls(trace, out / "footfalls.png", grid_terrain)]

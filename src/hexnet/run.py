@@ -102,7 +102,7 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
              switches: list[tuple[float, str]] = (), control_hz: float = 20.0, seed: int = 0,
              mode: Mode = Mode.ASYNC, delay: tuple[float, float] = (0.0, 0.05), sets: list[tuple[str, str, object]] = (),
              progress: Callable[[float], None] | None = None, meta: dict | None = None,
-             crumble_rate: float = 0.0) -> RunResult:
+             crumble_rate: float = 0.0, planners=None) -> RunResult:
     """Run for ``minutes`` of simulated time; ``switches`` are (minute, gait) pairs applied in order.
 
     ``crumble_rate`` injects crumbling footholds: the expected number per supporting leg per
@@ -110,6 +110,11 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
     the checker's assumption (``verify`` explores slips "guarded" so): footholds are lost one at a
     time, and only under a leg whose neighbours all support, none of them selected for lifting or
     exhibited free (else no network could help).
+
+    ``planners`` is a :class:`hexnet.planners.PlannerHost` (or anything with ``start(ex)``,
+    ``tick(ex)``, ``close()``, ``summary()``, ``events()`` and ``decisions``): it is asked before every
+    control period and acts only through ``Executor.set_param``; its summary lands in
+    ``metrics["planning"]`` and its decisions in the trace's meta (drawn on the leg-height plot).
     """
     if minutes <= 0:
         raise UsageError("--minutes must be positive")
@@ -128,6 +133,8 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
     for target, name, value in sets:
         ex.set_param(target, name, value)
     pending = sorted(switches)
+    if planners is not None:
+        planners.start(ex)
     robot = graph.spec.robot
     left = tuple(leg for leg in range(robot.legs) if robot.geometry.hips[leg][1] > 0)
     right = tuple(leg for leg in range(robot.legs) if robot.geometry.hips[leg][1] <= 0)
@@ -174,6 +181,8 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
                             crumbles += 1
                             gone = True
                             ex.sensors = world.sense()
+            if planners is not None:
+                planners.tick(ex)
             s = ex.tick()
             x = s.body.position[0]
             bumps += len(ex.bumps_now)
@@ -213,6 +222,8 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
     finally:
         if collecting:
             gc.enable()
+        if planners is not None:
+            planners.close()
     wall = time.perf_counter() - wall0
     if progress is not None:
         progress(1.0)
@@ -238,6 +249,10 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
                    "world_share": round(timed.seconds / wall, 3) if wall > 0 else None,
                    "executor_share": round(1 - timed.seconds / wall, 3) if wall > 0 else None},
     }
+    if planners is not None:
+        metrics["planning"] = planners.summary()
+        trace.meta["planner_events"] = [[t, text] for t, text in planners.events()]
+        trace.meta["planner_decisions"] = [d.as_list() for d in planners.decisions]
     return RunResult(trace, metrics, ex.records)
 
 

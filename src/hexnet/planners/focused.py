@@ -1,0 +1,206 @@
+"""The three narrowly focused planners of the paper (section 5): step height, gait, pitch and clearance.
+
+Each reads only the :class:`~hexnet.planners.base.LocalMap` (the elevation grid within the
+sensing range) and the robot's state in an :class:`~hexnet.planners.base.Observation`, and answers
+with :class:`~hexnet.planners.base.Setting` values; none of them touches the executor.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hexnet.errors import UsageError
+from hexnet.planners.base import Observation, Setting
+from hexnet.vocabulary import Phase
+
+__all__ = ["StepHeightPlanner", "GaitPlanner", "PosturePlanner", "PLANNERS", "make_planner"]
+
+
+class StepHeightPlanner:
+    """free_leg lift height per leg, from the rocks ahead of its next foothold (paper, Fig. 12).
+
+    For each supporting leg (its next swing is still to come), the corridor its foot will sweep
+    runs from where the foot stands to its next foothold (the front of its stride, plus the body's
+    advance in one step), ``corridor`` metres either side of the foot's track. The lift height is
+    the highest point of that corridor above the foot's ground, plus ``margin``, rounded up to a
+    centimetre and kept within ``[low, high]``: high over rocks, ``low`` ("legs raise only
+    slightly") in clear terrain. A corridor that reaches past the sensing range gets ``high``.
+    """
+
+    name = "step_height"
+
+    def __init__(self, *, low: float = 0.03, high: float = 0.26, margin: float = 0.04, corridor: float = 0.05,
+                 period_s: float = 0.25):
+        if not 0 <= low <= high:
+            raise UsageError(f"step height needs 0 <= low <= high, not low={low}, high={high}")
+        self.low, self.high, self.margin, self.corridor, self.period_s = low, high, margin, corridor, period_s
+
+    def lift_for(self, obs: Observation, leg: int) -> tuple[float, float]:
+        """(lift height, obstacle height above the foot's ground) for ``leg``'s next swing."""
+        L = obs.legs[leg]
+        bx = obs.body.position[0]
+        fx, fy, fz = L.foot_world
+        ground = fz - L.clearance if not L.contact else fz
+        land = bx + obs.fronts[leg] + obs.step_advance + 0.03
+        if obs.map.beyond(land):
+            return self.high, math.nan
+        peak = obs.map.max_height(fx - 0.02, land, fy - self.corridor, fy + self.corridor)
+        if math.isnan(peak):
+            return self.high, math.nan
+        rise = max(0.0, peak - ground)
+        lift = math.ceil((rise + self.margin) * 100 - 1e-6) / 100
+        return min(self.high, max(self.low, lift)), rise
+
+    def plan(self, obs: Observation) -> list[Setting]:
+        out = []
+        for leg, phase in enumerate(obs.phases):
+            if phase is not Phase.SUPPORT:
+                continue
+            lift, rise = self.lift_for(obs, leg)
+            why = f"leg {leg} step {lift:.2f}" if lift > self.low + 0.1 else ""
+            out.append(Setting(f"free_leg[{leg}]", "lift_height", lift, why))
+        return out
+
+
+class GaitPlanner:
+    """Tripod when the path ahead is clear, back to a careful gait when it is rough (paper, section 5).
+
+    The path is the strip the feet will cross (the tread plus ``corridor`` either side) from the
+    rear feet to ``lookahead`` metres ahead of the body centre. It is *clear* when nothing in it
+    stands more than ``clear_height`` above the strip's median ground, and rough otherwise (or
+    when part of it is beyond the sensing range). A switch to ``fast`` needs the path clear;
+    the switch back to ``rough`` happens as soon as it is not. The planner also sets the pace that
+    goes with each gait (``move_body.body_speed``): ``speeds`` gives it for the gaits that walk
+    faster than the default pace (default: tripod at 0.06 m/s), others keep the default. Walking
+    blind, the default pace is cautious, so that the bump reflex stops the body before a leg is
+    driven hard into a rock; with the path ahead seen to be clear, that caution is not needed.
+    """
+
+    name = "gait"
+
+    def __init__(self, *, fast: str = "tripod", rough: str = "wave", clear_height: float = 0.05,
+                 lookahead: float = 0.9, corridor: float = 0.1, speeds: dict[str, float] | None = None,
+                 period_s: float = 0.5):
+        self.fast, self.rough, self.clear_height = fast, rough, clear_height
+        self.lookahead, self.corridor, self.period_s = lookahead, corridor, period_s
+        self.speeds = {"tripod": 0.06} if speeds is None else dict(speeds)
+
+    def roughness(self, obs: Observation) -> float:
+        """Height of the tallest obstacle over the median ground of the path ahead (inf if unseen)."""
+        bx, by = obs.body.position[0], obs.body.position[1]
+        x0 = bx + min(h[0] for h in obs.homes) - obs.stride / 2
+        x1 = bx + self.lookahead
+        if obs.map.beyond(x1):
+            return math.inf
+        half = obs.tread / 2 + self.corridor
+        w = obs.map.window(x0, x1, by - half, by + half)
+        if not w.size:
+            return math.inf
+        # Ground level per column (x) so that a slope is not mistaken for a rock.
+        base = np.median(w, axis=0) if w.ndim == 2 else np.median(w)
+        return float(np.max(w - base))
+
+    def plan(self, obs: Observation) -> list[Setting]:
+        rough = self.roughness(obs)
+        gait = self.fast if rough <= self.clear_height else self.rough
+        why = ""
+        if gait != obs.gait:
+            why = f"{gait}: path {'clear' if gait == self.fast else 'rough'} ({rough:.2f} m)" \
+                if math.isfinite(rough) else f"{gait}: path unseen"
+        out = [Setting("raise_legs", "gait", gait, why)]
+        speed = self.speeds.get(gait)
+        default = obs.defaults.get(("move_body", "body_speed"))  # known once this planner changed it
+        if speed is not None:
+            out.append(Setting("move_body", "body_speed", speed))
+        elif default is not None:
+            out.append(Setting("move_body", "body_speed", default))
+        return out
+
+
+class PosturePlanner:
+    """Pitch and clearance, begun several steps before a change of slope and spread over them (section 5).
+
+    Pitch: the pitch behavior levels the body to the plane of the supporting feet; at a change of
+    slope that plane tilts within a step or two. This planner fits the ground's slope (the median
+    height across the tread, per x) over a body length centred ``steps`` steps ahead, and sets
+    ``pitch.desired_pitch`` (an offset from the feet's plane) so that the body pitches towards
+    that slope. It changes the offset by at most ``1/steps`` of the change per step walked, so the
+    pitch change starts ``steps`` steps before the feet reach the new slope and is spread over them.
+
+    Clearance: ``clearance.desired_clearance`` is raised so that the body's belly stays
+    ``belly_margin`` above the tallest obstacle under the body's path ahead, never below the
+    default, and changed as gradually as the pitch.
+    """
+
+    name = "posture"
+
+    def __init__(self, *, steps: int = 4, belly_margin: float = 0.06, max_clearance: float = 0.30,
+                 period_s: float = 0.25):
+        if steps < 1:
+            raise UsageError(f"the posture planner spreads a change over at least one step, not {steps}")
+        self.steps, self.belly_margin, self.max_clearance, self.period_s = steps, belly_margin, max_clearance, period_s
+        self._pitch: float | None = None
+        self._clear: float | None = None
+        self._x: float | None = None
+        self._target = 0.0
+
+    def _slope(self, obs: Observation, centre: float) -> float:
+        half = obs.body_length / 2
+        by = obs.body.position[1]
+        w = obs.map.window(centre - half, centre + half, by - obs.tread / 2, by + obs.tread / 2)
+        if w.ndim != 2 or w.shape[1] < 2:
+            return math.nan
+        z = np.median(w, axis=0)
+        xs = np.linspace(0.0, 1.0, z.size) * (min(centre + half, obs.map.x_max) - max(centre - half, obs.map.x_min))
+        return float(np.polyfit(xs, z, 1)[0])
+
+    def plan(self, obs: Observation) -> list[Setting]:
+        x = obs.body.position[0]
+        advance = max(obs.step_advance, 1e-3)
+        ahead = self._slope(obs, x + self.steps * advance)
+        here = self._slope(obs, x)
+        d_pitch = ("pitch", "desired_pitch")
+        d_clear = ("clearance", "desired_clearance")
+        p0 = float(obs.defaults.get(d_pitch, 0.0))  # type: ignore[arg-type]
+        c0 = float(obs.defaults.get(d_clear, 0.20))  # type: ignore[arg-type]
+        if self._pitch is None:
+            self._pitch, self._clear, self._x = p0, c0, x
+        walked = max(0.0, x - self._x)  # type: ignore[operator]
+        self._x = x
+        out = []
+        why = ""
+        if not (math.isnan(ahead) or math.isnan(here)):
+            # Body pitch (nose down positive) on a slope s is -atan(s); the offset from the feet's plane:
+            target = p0 + math.atan(here) - math.atan(ahead)
+            if abs(target - self._target) > 0.02:
+                why = f"pitch to {math.degrees(math.atan(ahead)):+.0f} deg slope over {self.steps} steps"
+                self._target = target
+            rate = max(abs(target - self._pitch), 0.02) / self.steps  # per step walked
+            step = rate * walked / advance
+            self._pitch += max(-step, min(step, target - self._pitch))
+        bx, by = obs.body.position[0], obs.body.position[1]
+        half_l, half_w = obs.body_length / 2, obs.tread / 2 - 0.05
+        ground = obs.map.window(bx - half_l, bx + half_l, by - half_w, by + half_w)
+        top = obs.map.max_height(bx - half_l, bx + half_l + self.steps * advance, by - half_w, by + half_w)
+        if ground.size and not math.isnan(top):
+            need = top - float(np.median(ground)) + self.belly_margin
+            target_c = min(self.max_clearance, max(c0, round(need, 2)))
+            step_c = max(abs(target_c - self._clear), 0.01) / self.steps * walked / advance  # type: ignore[operator]
+            self._clear += max(-step_c, min(step_c, target_c - self._clear))  # type: ignore[operator]
+        out.append(Setting("pitch", "desired_pitch", round(self._pitch, 3), why))
+        out.append(Setting("clearance", "desired_clearance", round(self._clear, 3)))  # type: ignore[arg-type]
+        return out
+
+
+PLANNERS = {"step_height": StepHeightPlanner, "gait": GaitPlanner, "posture": PosturePlanner}
+"""The planners ``hexnet run --planner NAME`` knows, by name (``all``: every one)."""
+
+
+def make_planner(name: str):
+    """A fresh planner named ``name`` with its default settings."""
+    try:
+        return PLANNERS[name]()
+    except KeyError:
+        raise UsageError(f"unknown planner {name!r}; choose from {', '.join(PLANNERS)} or all") from None
