@@ -98,6 +98,7 @@ class Job:
     planners: bool = False
     plots: str | None = None  # directory (relative to the output) for this walk's figures
     length: float = 0.0
+    layout: tuple[float, float] = (ROUGH_LEN, CLEAR_LEN)  # patchy terrain: rough and clear stretch lengths
 
 
 def jobs_for(seeds: Sequence[int], *, quick: bool, spec: str, dante: str) -> list[Job]:
@@ -110,12 +111,14 @@ def jobs_for(seeds: Sequence[int], *, quick: bool, spec: str, dante: str) -> lis
     jobs.append(Job("b", spec, first, mo, "gravel", gait="wave",
                     switches=((third, "tetrapod"), (2 * third, "tripod")), plots="b_switching",
                     length=3 + 2.0 * mo))
+    # The quick walks are short: shorter stretches, so that they still cross rocks and clear ground.
+    layout = (1.5, 2.0) if quick else (ROUGH_LEN, CLEAR_LEN)
     for s in seeds:
         length = 3 + 4.0 * mc
         jobs.append(Job("c-blind", spec, s, mc, "patchy", gait="wave", plots="c_blind" if s == first else None,
-                        length=length))
+                        length=length, layout=layout))
         jobs.append(Job("c-planned", spec, s, mc, "patchy", gait="wave", planners=True,
-                        plots="c_planned" if s == first else None, length=length))
+                        plots="c_planned" if s == first else None, length=length, layout=layout))
     jobs.append(Job("d", dante, first, 4.0 if quick else 20.0, "dante-slope", plots="d_dante", length=30.0))
     jobs.append(Job("e-wave", spec, first, 1.0 if quick else 3.0, "flat", gait="wave", plots="e_wave",
                     length=8.0))
@@ -128,7 +131,7 @@ def _terrain(job: Job):
     from hexnet.terrain import make_terrain
 
     if job.terrain == "patchy":
-        return patchy_terrain(job.seed, job.length)
+        return patchy_terrain(job.seed, job.length, rough_len=job.layout[0], clear_len=job.layout[1])
     if job.terrain == "gravel":
         return make_terrain("rough", seed=job.seed, size=(job.length, 3.0), r_max=GRAVEL_R_MAX)
     if job.terrain == "dante-slope":  # down a 10 degree slope strewn with rocks (Mount Spurr's crater wall)
@@ -159,13 +162,13 @@ def run_job(job: Job, out: str | None = None) -> dict:
     m = dict(result.metrics)
     m.pop("timing", None)
     row = {"run": job.run, "seed": job.seed, "minutes": job.minutes, "terrain": job.terrain, "metrics": m,
-           "wall_s": round(wall, 3)}
+           "wall_s": round(wall, 3), "layout": list(job.layout)}
     ticks = result.trace.ticks
     row["gait_share"] = {g: round(sum(1 for k in ticks if k.gait == g) / len(ticks), 4)
                          for g in sorted({k.gait for k in ticks})}
     if host is not None:
         row["lift"] = _lift_findings(result.trace.meta.get("planner_decisions", ()), terrain)
-        row["tripod_clear_share"], row["tripod_rough_share"] = _tripod_where(ticks)
+        row["tripod_clear_share"], row["tripod_rough_share"] = _tripod_where(ticks, job.layout)
     if job.plots and out is not None:
         from hexnet.plots import plot_all
 
@@ -185,10 +188,11 @@ def _lift_findings(decisions, terrain) -> dict:
             "mean_low_m": round(statistics.fmean(clear), 4) if clear else None}
 
 
-def _tripod_where(ticks) -> tuple[float, float]:
+def _tripod_where(ticks, layout: tuple[float, float]) -> tuple[float, float]:
     """Share of the ticks walked in tripod with the body over clear stretches, and over rough ones."""
-    clear = [k for k in ticks if not is_rough_x(k.body[0])]
-    rough = [k for k in ticks if is_rough_x(k.body[0])]
+    flags = [is_rough_x(k.body[0], FIRST_ROUGH, layout[0], layout[0] + layout[1]) for k in ticks]
+    clear = [k for k, f in zip(ticks, flags) if not f]
+    rough = [k for k, f in zip(ticks, flags) if f]
     share = (lambda ks: round(sum(1 for k in ks if k.gait == "tripod") / len(ks), 4) if ks else 0.0)
     return share(clear), share(rough)
 
@@ -277,7 +281,7 @@ def summarise(rows: list[dict], *, seeds: list[int], quick: bool) -> dict:
     tips = sum(1 for r in rows if r["metrics"]["tipped_over"])
     d = by["d"][0]["metrics"]
     res = {
-        "quick": quick, "seeds": seeds,
+        "quick": quick, "seeds": seeds, "layout": list(blind[0].get("layout", (ROUGH_LEN, CLEAR_LEN))),
         "speed_without_planning_m_per_min": round(statistics.fmean(sw), 4),
         "speed_with_planning_m_per_min": round(statistics.fmean(sp), 4),
         "speed_ratio": round(ratio, 4),
@@ -350,8 +354,8 @@ def write_report(res: dict, out: Path) -> list[Path]:
     gp = GaitPlanner()
     pace = ", ".join(f"{g} at {v:g} m/s" for g, v in sorted(gp.speeds.items()))
     lines += ["## (c) The same terrains with and without planning (Fig. 12 and the speed result)", "",
-              f"Terrain: patchy Moore fields, {ROUGH_LEN:g} m of the rough preset's rocks (five times Moore's law, "
-              f"radius 2-50 cm) from x = {FIRST_ROUGH:g} m, then {CLEAR_LEN:g} m of fine gravel (at most "
+              f"Terrain: patchy Moore fields, {res['layout'][0]:g} m of the rough preset's rocks (five times Moore's law, "
+              f"radius 2-50 cm) from x = {FIRST_ROUGH:g} m, then {res['layout'][1]:g} m of fine gravel (at most "
               f"{GRAVEL_R_MAX / 2 * 100:.0f} cm tall), repeating. Without planning: the wave gait, default "
               "parameters (lift 0.10 m, body speed 0.02 m/s). With planning: the same start with the step-height, "
               f"gait ({pace} when the {gp.lookahead:g} m ahead is clear, {gp.rough} at the default pace when it is rough) "

@@ -123,24 +123,26 @@ class PosturePlanner:
     """Pitch and clearance, begun several steps before a change of slope and spread over them (section 5).
 
     Pitch: the pitch behavior levels the body to the plane of the supporting feet; at a change of
-    slope that plane tilts within a step or two. This planner fits the ground's slope (the median
-    height across the tread, per x) over a body length centred ``steps`` steps ahead, and sets
+    slope that plane tilts within a step or two. This planner fits the ground's slope (the 5th
+    percentile of the heights across the tread, per x: the ground between the rocks) over a body length centred ``steps`` steps ahead, and sets
     ``pitch.desired_pitch`` (an offset from the feet's plane) so that the body pitches towards
     that slope. It changes the offset by at most ``1/steps`` of the change per step walked, so the
     pitch change starts ``steps`` steps before the feet reach the new slope and is spread over them.
 
     Clearance: ``clearance.desired_clearance`` is raised so that the body's belly stays
     ``belly_margin`` above the tallest obstacle under the body's path ahead, never below the
-    default, and changed as gradually as the pitch.
+    default, and changed as gradually as the pitch. Slope differences under ``deadband`` (rad) are
+    left alone: the rocks of a flat field tilt the fitted ground by a few degrees.
     """
 
     name = "posture"
 
     def __init__(self, *, steps: int = 4, belly_margin: float = 0.06, max_clearance: float = 0.30,
-                 period_s: float = 0.25):
+                 deadband: float = 0.08, period_s: float = 0.25):
         if steps < 1:
             raise UsageError(f"the posture planner spreads a change over at least one step, not {steps}")
         self.steps, self.belly_margin, self.max_clearance, self.period_s = steps, belly_margin, max_clearance, period_s
+        self.deadband = deadband
         self._pitch: float | None = None
         self._clear: float | None = None
         self._x: float | None = None
@@ -152,7 +154,7 @@ class PosturePlanner:
         w = obs.map.window(centre - half, centre + half, by - obs.tread / 2, by + obs.tread / 2)
         if w.ndim != 2 or w.shape[1] < 2:
             return math.nan
-        z = np.median(w, axis=0)
+        z = np.percentile(w, 5, axis=0)  # the ground between the rocks, not their tops
         xs = np.linspace(0.0, 1.0, z.size) * (min(centre + half, obs.map.x_max) - max(centre - half, obs.map.x_min))
         return float(np.polyfit(xs, z, 1)[0])
 
@@ -174,6 +176,8 @@ class PosturePlanner:
         if not (math.isnan(ahead) or math.isnan(here)):
             # Body pitch (nose down positive) on a slope s is -atan(s); the offset from the feet's plane:
             target = p0 + math.atan(here) - math.atan(ahead)
+            if abs(target - p0) < self.deadband:
+                target = p0  # rocks tilt the fitted ground a little: no pitch change for that
             if abs(target - self._target) > 0.02:
                 why = f"pitch to {math.degrees(math.atan(ahead)):+.0f} deg slope over {self.steps} steps"
                 self._target = target
