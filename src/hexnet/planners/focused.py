@@ -127,7 +127,8 @@ class PosturePlanner:
     percentile of the heights across the tread, per x: the ground between the rocks) over a body length centred ``steps`` steps ahead, and sets
     ``pitch.desired_pitch`` (an offset from the feet's plane) so that the body pitches towards
     that slope. It changes the offset by at most ``1/steps`` of the change per step walked, so the
-    pitch change starts ``steps`` steps before the feet reach the new slope and is spread over them.
+    pitch change starts ``steps`` steps before the feet reach the new slope and is spread over them
+    (over at least ``min_spread`` metres of travel: a wave gait's steps are short).
 
     Clearance: ``clearance.desired_clearance`` is raised so that the body's belly stays
     ``belly_margin`` above the tallest obstacle under the body's path ahead, never below the
@@ -138,11 +139,11 @@ class PosturePlanner:
     name = "posture"
 
     def __init__(self, *, steps: int = 4, belly_margin: float = 0.06, max_clearance: float = 0.30,
-                 deadband: float = 0.08, period_s: float = 0.25):
+                 deadband: float = 0.08, min_spread: float = 0.6, period_s: float = 0.25):
         if steps < 1:
             raise UsageError(f"the posture planner spreads a change over at least one step, not {steps}")
         self.steps, self.belly_margin, self.max_clearance, self.period_s = steps, belly_margin, max_clearance, period_s
-        self.deadband = deadband
+        self.deadband, self.min_spread = deadband, min_spread
         self._pitch: float | None = None
         self._clear: float | None = None
         self._x: float | None = None
@@ -160,7 +161,8 @@ class PosturePlanner:
 
     def plan(self, obs: Observation) -> list[Setting]:
         x = obs.body.position[0]
-        advance = max(obs.step_advance, 1e-3)
+        # "Several steps": at least a body length of travel, however short the gait's steps are.
+        advance = max(obs.step_advance, self.min_spread / self.steps)
         ahead = self._slope(obs, x + self.steps * advance)
         here = self._slope(obs, x)
         d_pitch = ("pitch", "desired_pitch")
