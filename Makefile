@@ -45,6 +45,8 @@ demo: $(STAMP)
 	@echo "      diagrams in $(OUT)/ (hexapod.svg, hexapod.png, hexapod.mmd, dante2.svg);"
 	@echo "      a 15-minute blind wave walk over rough terrain in $(OUT)/walk/ (metrics.json, trace.jsonl,"
 	@echo "      leg_heights.png, basogram.png, footfalls.png); the terrain alone in $(OUT)/terrain/"
+	$(BIN)/hexnet reproduce --quick --workers 2 --out $(OUT)/reproduce; \
+	    echo "demo: the paper's results side by side (quick: 3 seeds, short walks) in $(OUT)/reproduce/report.md"
 
 test: $(STAMP)
 	@$(BIN)/python -m pytest -q -p no:cacheprovider $(PYTEST_ARGS); rc=$$?; \
