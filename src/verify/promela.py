@@ -36,15 +36,18 @@ from dataclasses import dataclass, field
 from hexnet.errors import UsageError
 from hexnet.expr import ExprError, eval_static, parse_expr
 from hexnet.graph import NetGraph
-from hexnet.semantics import Event, Mode, Percept
+from hexnet.semantics import Event, Mode, Percept, Stage
 from hexnet.spec.model import LinkKind
 from hexnet.vocabulary import FREE_GAIT, Phase
 from verify.model import Model
 
-__all__ = ["export_promela", "PromelaModel", "translate", "parse_trail", "COVERED_BUILTINS", "UNCOVERED"]
+__all__ = ["export_promela", "PromelaModel", "translate", "parse_trail", "COVERED_BUILTINS", "UNCOVERED",
+           "DEADLOCK_TEXT", "DEADLOCK_DETAIL"]
 
 COVERED_BUILTINS = ("no-deadlock", "bounded-fifo")
 UNCOVERED = ("bump-response", "every-leg-recovers", "gait-cycles", "gait-switching")
+DEADLOCK_TEXT = "some step of the network or the robot is always possible"  # as verify.search words it
+DEADLOCK_DETAIL = "nothing can happen but a bump or a slip: the network and the robot are stuck"
 
 _SUPPORT, _LIFTING, _FREE, _LOWERING = (int(p) for p in (Phase.SUPPORT, Phase.LIFTING, Phase.FREE, Phase.LOWERING))
 _RAISE, _MOVE, _LOWER = 0, 1, 2
@@ -80,7 +83,10 @@ def translate(graph: NetGraph, options=None) -> PromelaModel:
     options = _options(options)
     if options.mode is not Mode.ASYNC:
         raise UsageError("the Promela export covers async mode only (sync mode: use the native backend)")
-    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay)
+    # The model SPIN explores: the native one, with its slicing (``reduce``) but without symmetry reduction,
+    # which SPIN does not do (so SPIN's state count is the native count without symmetry, plus one).
+    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
+                  reduce=getattr(options, "reduce", True), symmetry=False)
     if model.max_delay not in (0, None):
         raise UsageError("the Promela export covers async mode with max_delay 0 or unbounded; "
                          f"max_delay {model.max_delay} needs the native backend")
@@ -338,7 +344,7 @@ class _Writer:
         w("")
         w("/* scratch and report flags: kept out of the state vector */")
         w(f"hidden byte wnt[{n}];")
-        w("hidden byte ti, tj, tq;")
+        w("hidden byte ti, tj;")
         w("hidden byte ovf;  /* 1 + the first tracked link whose FIFO was full this event, or 0 */")
         w(f"hidden byte stable_tab[{1 << L}];")
         self.asserts: list[tuple[str, str, str]] = []
@@ -349,6 +355,11 @@ class _Writer:
         if "bounded-fifo" in self.props and self.tracked:
             fifo_assert = len(self.asserts)
             self.asserts.append(("bounded-fifo", "", "a send found the link's FIFO full"))
+        deadlock_assert = -1
+        self.deadlock_check = ""
+        if "no-deadlock" in self.props:
+            deadlock_assert = len(self.asserts)
+            self.asserts.append(("no-deadlock", DEADLOCK_TEXT, DEADLOCK_DETAIL))
         self.flag = {name: i for i, name in enumerate(dict.fromkeys(a[0] for a in self.asserts))}
         if self.asserts:
             w(f"hidden byte reported[{len(self.flag)}];  /* per property: " + ", ".join(self.flag) + " */")
@@ -364,6 +375,10 @@ class _Writer:
             w(f"#define ACT_{k} {self.act_def(k)}  /* {sem.node_ids[k]} */")
         w("#define SUPMASK (" + " + ".join(f"((phase[{i}] == SUPPORT) << {i})" for i in range(L)) + ")")
         w("#define QUIET (" + (" && ".join(f"qn[{t}] == 0" for t in range(NT)) or "1") + ")")
+        self.events = self._events()
+        w("/* no-deadlock as the native checker defines it: some event other than a bump or a slip is enabled")
+        w("   (the disjunction of the guards of the non-environment options of init's loop, below) */")
+        w("#define NETEV (" + (" || ".join(f"({ev.guard})" for ev in self.events if not ev.env) or "0") + ")")
         w("")
         w("inline deliver(t) {")
         w("  reg[t] = qv[t * CAP];")
@@ -374,7 +389,7 @@ class _Writer:
         w("}")
         w("")
         self._settle(w)
-        self._check(w, fifo_assert)
+        self._check(w, fifo_assert, deadlock_assert)
         self._init(w)
         text = "\n".join(out) + "\n"
         return PromelaModel(text, m, self.asserts, self.props, self.groups, self.tracked)
@@ -433,93 +448,137 @@ class _Writer:
         w("}")
         w("")
 
-    def _check(self, w, fifo_assert: int) -> None:
+    def _check(self, w, fifo_assert: int, deadlock_assert: int) -> None:
         w("/* the properties, after every event; each property reports once (the first violation found) */")
         w("inline check() {")
         for a, (name, text, _) in enumerate(self.asserts):
+            f = self.flag[name]
             if name == "bounded-fifo":
                 w(f"  /* {a}: bounded-fifo: no send finds its link's FIFO full */")
-                f = self.flag[name]
                 w(f"  if :: ovf != 0 -> printf(\"HX overflow %d\\n\", ovf - 1) :: else -> skip fi;")
                 w(f"  if :: ovf != 0 && !reported[{f}] -> reported[{f}] = 1;"
-                  f" assert(ovf == 0 || hx[{a}] || REPLAY_ON) /* bounded-fifo */")
+                  f" assert(hx[{a}] || REPLAY_ON || ovf == 0) /* bounded-fifo */")
                 w("     :: else -> skip fi;")
+                continue
+            if name == "no-deadlock":
+                # Written out where check() is used, after it: NETEV is too long for an inline's body.
+                w(f"  /* {a}: no-deadlock: after check(), see NODEADLOCK */")
+                self.deadlock_check = (f"if :: !reported[{f}] && !NETEV -> reported[{f}] = 1;"
+                                       f" assert(hx[{a}] || REPLAY_ON || NETEV) /* no-deadlock */ :: else -> skip fi")
                 continue
             inv = next(c for c in self.m.inv.compiled if c.name == name and c.text == text)
             ok = self.expr(text, None)
             ok = f"!{ok}" if inv.never else ok
             w(f"  /* {a}: {name}: {'never' if inv.never else 'always'} {_c(text)} */")
-            f = self.flag[name]
             w(f"  if :: !reported[{f}] && !({ok}) -> reported[{f}] = 1;"
-              f" assert({ok} || hx[{a}] || REPLAY_ON) /* {name} */")
+              f" assert(hx[{a}] || REPLAY_ON || {ok}) /* {name} */")
             w("     :: else -> skip fi;")
         w("  ovf = 0")
         w("}")
         w("")
 
-    def _init(self, w) -> None:
+    def _events(self) -> list[_Option]:
+        """One option per event class of :meth:`verify.model.Model.events`: guard, effect, marker, environment?"""
         m, sem, g, L = self.m, self.sem, self.g, self.L
         env = m.environment
+        out: list[_Option] = []
+        for t, e in enumerate(self.tracked):
+            link = g.edge(e)
+            out.append(_Option(f"qn[{t}] > 0", f"deliver({t})", f"deliver {e}",
+                               f"deliver {link.kind.value} {link.src} -> {link.dst}"))
+        quiet = "QUIET && " if m.max_delay == 0 else ""  # max_delay 0: percepts only while nothing is in flight
+        env_on = env.bumps or env.slips
+        for leg in range(L):
+            up, down = self.up(leg), self.down(leg)
+            ph = f"phase[{leg}]"
+            opts = [
+                ("lift", f"{up} && !{down} && ({ph} == SUPPORT || {ph} == LOWERING)", f"{ph} = LIFTING", False),
+                ("clear", f"{up} && !{down} && {ph} == LIFTING", f"{ph} = FREE", False),
+                ("descend", f"{down} && !{up} && ({ph} == LIFTING || {ph} == FREE)", f"{ph} = LOWERING", False),
+                ("touchdown", f"{down} && !{up} && {ph} == LOWERING", f"{ph} = SUPPORT; bump[{leg}] = 0", False),
+            ]
+            if env_on and env.slips:
+                guard = f"{ph} == SUPPORT && !{up}"
+                if env.guarded_slips:
+                    guard += " && " + self._slip_guard(leg)
+                opts.append(("slip", guard, f"{ph} = LOWERING", True))
+            if env_on and env.bumps:
+                opts.append(("bump", f"{up} && {ph} == FREE && !bump[{leg}]", f"bump[{leg}] = 1", True))
+            opts.append(("unbump", f"{up} && bump[{leg}]", f"bump[{leg}] = 0", False))
+            for name, guard, body, environmental in opts:
+                out.append(_Option(f"{quiet}{guard}", body, f"percept {name} {leg}", f"percept {name} leg {leg}",
+                                   environmental))
+        for j, k in enumerate(self.movers):
+            out.append(_Option(f"{quiet}{self.act(k)} && !mb_moved[{j}]", f"mb_moved[{j}] = 1", f"stroke_done {k}",
+                               f"percept stroke_done {sem.node_ids[k]}"))
+        for r, k in enumerate(self.raisers):
+            for target, cond in self._advances(k):
+                base = f"{self.act(k)} && rl_stage[{r}] == {_LOWER} && {self.all_in(f'rl_grp[{r}]', _SUPPORT)}"
+                out.append(_Option(f"{base} && {cond}", f"rl_prev[{r}] = rl_grp[{r}]; rl_grp[{r}] = {target};"
+                                   f" rl_stage[{r}] = {_RAISE}; rl_armed[{r}] = 0", f"advance {k} {target}",
+                                   f"{sem.node_ids[k]} advances to legs {list(self.groups[target])}"))
+        return out
+
+    def _start(self, w) -> None:
+        """The native start state (``Model.initial``: the quiescent start of ``hexnet.semantics``) as values."""
+        m, sem, CAP = self.m, self.sem, self.cap
+        start = m.initial().net
+        w("    /* the start state: hexnet.semantics' quiescent start (every message the initial configuration sends")
+        w("       delivered, lowest link first), as the native checker computes it; zero values are omitted */")
+        for t, e in enumerate(self.tracked):
+            vals = [f"reg[{t}] = 1" if start.regs[e] else "", f"out[{t}] = 1" if start.out[e] else ""]
+            q = start.chans[e]
+            if len(q) > CAP:
+                raise UsageError(f"link #{e} starts with {len(q)} messages in flight, above messages.capacity")
+            vals += [f"qv[{t * CAP + i}] = 1" for i, v in enumerate(q) if v]
+            if q:
+                vals.append(f"qn[{t}] = {len(q)}")
+            vals = [v for v in vals if v]
+            if vals:
+                w("    " + "; ".join(vals) + ";")
+        for i, p in enumerate(start.phase):
+            if int(p) != _SUPPORT:
+                w(f"    phase[{i}] = {int(p)};")
+            if start.bump[i]:
+                w(f"    bump[{i}] = 1;")
+        stages = {Stage.RAISE: _RAISE, Stage.MOVE: _MOVE, Stage.LOWER: _LOWER}
+        for r, k in enumerate(self.raisers):
+            mem = start.mem[k]
+            w(f"    rl_grp[{r}] = {_mask(mem.group)}; rl_prev[{r}] = {_mask(mem.previous)};"
+              f" rl_stage[{r}] = {stages[mem.stage]}; rl_armed[{r}] = {int(mem.armed)};"
+              f"  /* {sem.node_ids[k]}: legs {list(mem.group)}, after {list(mem.previous)}, {mem.stage.value} */")
+        for j, k in enumerate(self.movers):
+            if start.mem[k].moved:
+                w(f"    mb_moved[{j}] = 1;")
+        for j, k in enumerate(self.lowerers):
+            low = start.mem[k].lowering
+            if low is not None:
+                w(f"    ll_has[{j}] = 1; ll_low[{j}] = {_mask(low)};")
+
+    def _init(self, w) -> None:
+        m, L = self.m, self.L
         w("init {")
         w("  d_step {")
         for mask in range(1 << L):
             support = tuple(i for i in range(L) if mask >> i & 1)
             if m.inv.margin(support) >= m.inv.min_margin:
                 w(f"    stable_tab[{mask}] = 1;")
-        start = m.initial().net  # only raise_legs' first group is read from it: static data of the gait
-        for r, k in enumerate(self.raisers):
-            w(f"    rl_grp[{r}] = {_mask(start.mem[k].group)};  /* {sem.node_ids[k]} starts with legs "
-              f"{list(start.mem[k].group)} */")
-        w("    settle();")
-        w("    /* start at rest: deliver what the first settle sent, lowest link first (as the native start) */")
-        w("    do")
-        w("    :: !QUIET -> tq = 0; do :: qn[tq] == 0 -> tq++ :: else -> break od; deliver(tq); settle()")
-        w("    :: else -> break")
-        w("    od;")
+        self._start(w)
         w("    ovf = 0;")
-        w("    check()")
+        w("    check()" + (";" if self.deadlock_check else ""))
+        if self.deadlock_check:
+            w("    " + self.deadlock_check)
         w("  };")
-        w("  /* one option per event class; the loop blocks only when no event is possible (no-deadlock) */")
+        w("  /* one option per event class: its guard is the event's enabling condition; the loop blocks only when")
+        w("     no event at all is possible, which the no-deadlock assertion (NETEV) has already reported */")
         w("  do")
         w("  :: atomic {")
         w("     if")
-        for t, e in enumerate(self.tracked):
-            link = g.edge(e)
-            w(f"     :: d_step {{ qn[{t}] > 0 -> deliver({t}); printf(\"HX deliver {e}\\n\") }}"
-              f"  /* deliver {link.kind.value} {link.src} -> {link.dst} */")
-        quiet = "QUIET && " if m.max_delay == 0 else ""
-        env_on = env.bumps or env.slips
-        for leg in range(L):
-            up, down = self.up(leg), self.down(leg)
-            ph = f"phase[{leg}]"
-            opts = [
-                ("lift", f"{up} && !{down} && ({ph} == SUPPORT || {ph} == LOWERING)", f"{ph} = LIFTING"),
-                ("clear", f"{up} && !{down} && {ph} == LIFTING", f"{ph} = FREE"),
-                ("descend", f"{down} && !{up} && ({ph} == LIFTING || {ph} == FREE)", f"{ph} = LOWERING"),
-                ("touchdown", f"{down} && !{up} && {ph} == LOWERING", f"{ph} = SUPPORT; bump[{leg}] = 0"),
-            ]
-            if env_on and env.slips:
-                guard = f"{ph} == SUPPORT && !{up}"
-                if env.guarded_slips:
-                    guard += " && " + self._slip_guard(leg)
-                opts.append(("slip", guard, f"{ph} = LOWERING"))
-            if env_on and env.bumps:
-                opts.append(("bump", f"{up} && {ph} == FREE && !bump[{leg}]", f"bump[{leg}] = 1"))
-            opts.append(("unbump", f"{up} && bump[{leg}]", f"bump[{leg}] = 0"))
-            for name, guard, body in opts:
-                w(f"     :: d_step {{ {quiet}{guard} -> {body}; printf(\"HX percept {name} {leg}\\n\") }}"
-                  f"  /* percept {name} leg {leg} */")
-        for j, k in enumerate(self.movers):
-            w(f"     :: d_step {{ {quiet}{self.act(k)} && !mb_moved[{j}] -> mb_moved[{j}] = 1;"
-              f" printf(\"HX stroke_done {k}\\n\") }}  /* percept stroke_done {sem.node_ids[k]} */")
-        for r, k in enumerate(self.raisers):
-            for target, cond in self._advances(k):
-                base = (f"{self.act(k)} && rl_stage[{r}] == {_LOWER} && {self.all_in(f'rl_grp[{r}]', _SUPPORT)}")
-                w(f"     :: d_step {{ {base} && {cond} -> rl_prev[{r}] = rl_grp[{r}]; rl_grp[{r}] = {target};"
-                  f" rl_stage[{r}] = {_RAISE}; rl_armed[{r}] = 0; printf(\"HX advance {k} {target}\\n\") }}"
-                  f"  /* {sem.node_ids[k]} advances to legs {list(self.groups[target])} */")
+        for ev in self.events:
+            w(f"     :: d_step {{ {ev.guard} -> {ev.body}; printf(\"HX {ev.marker}\\n\") }}  /* {_c(ev.comment)}"
+              + (" (environment)" if ev.env else "") + " */")
         w("     fi;")
-        w("     d_step { settle(); check() }")
+        w("     d_step { settle(); check()" + (f"; {self.deadlock_check} }}" if self.deadlock_check else " }"))
         w("     }")
         w("  od")
         w("}")
@@ -571,6 +630,17 @@ class _Writer:
             else:
                 free_rule(cur, at)
         return [(t, "(" + " || ".join(f"({c})" for c in cs) + ")") for t, cs in sorted(conds.items())]
+
+
+@dataclass(frozen=True)
+class _Option:
+    """One option of init's event loop."""
+
+    guard: str
+    body: str
+    marker: str  # printed as 'HX <marker>' and parsed back by parse_trail
+    comment: str
+    env: bool = False  # a bump or a slip: does not count against no-deadlock
 
 
 def _mask(group) -> int:

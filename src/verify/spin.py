@@ -21,6 +21,7 @@ import shutil
 import subprocess
 import tempfile
 import time
+from dataclasses import dataclass, field
 
 from hexnet.errors import SemanticsError, UsageError
 from hexnet.graph import NetGraph
@@ -28,17 +29,20 @@ from verify.check import Options, PropertyResult, Verdict, overall, property_nam
 from verify.counterexample import build
 from verify.promela import parse_trail, translate
 
-__all__ = ["check_spin", "GCC_FLAGS", "PAN_FLAGS"]
+__all__ = ["check_spin", "SpinVerdict", "SPIN_FLAGS", "GCC_FLAGS", "PAN_FLAGS"]
 
+SPIN_FLAGS = ("-a", "-o2")
+"""Generate pan.c; ``-o2``: keep write-only variables in the state vector (SPIN hides them by default, which
+merges states the native checker keeps apart, e.g. raise_legs' previous group when no-leg-recovered-twice is not
+asked for), so SPIN stores exactly the native checker's states plus its own start state."""
 GCC_FLAGS = ("-O1", "-w", "-DSAFETY", "-DNOREDUCE", "-DNOFAIR")
-"""Safety only; no partial-order reduction (one process: it would save nothing, and keeps counts exact)."""
-PAN_FLAGS = ("-c0", "-e", "-n", "-w22")
-"""Do not stop at an error and write a trail for each (for one property other than no-deadlock: ``-c1``,
-stop at the first), no unreached-code report, a 4M-slot hash table."""
+"""Safety only; no partial-order reduction: the model is one process (init), so SPIN's reduction, which prunes
+interleavings of processes, has nothing to prune; NOREDUCE keeps the counts exact and skips its bookkeeping."""
+PAN_FLAGS = ("-c0", "-e", "-E", "-n", "-w22")
+"""Do not stop at an error and write a trail for each (the model reports each property once, so one trail per
+violated property; with ``Options.first_violation``: ``-c1``, stop at the first), no invalid-end-state check
+(no-deadlock is an assertion, in the native checker's sense), no unreached-code report, a 4M-slot hash table."""
 DEFAULT_DEPTH = 1_000_000
-
-_DEADLOCK_TEXT = "some event is always possible"
-_DEADLOCK_DETAIL = "no event is possible: the network and the robot are stuck"
 
 
 class _Timeout(Exception):
@@ -53,8 +57,12 @@ def _run(cmd: list[str], cwd: str, deadline: float | None) -> subprocess.Complet
         raise _Timeout from None
 
 
-def check_spin(graph: NetGraph, options: Options = Options()) -> Verdict:
-    """Check ``graph``'s safety properties with SPIN; a :class:`Verdict` with backend ``spin``."""
+def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str = "-O1") -> Verdict:
+    """Check ``graph``'s safety properties with SPIN; a :class:`Verdict` with backend ``spin``.
+
+    ``optimize`` is gcc's optimisation level for pan: ``-O1`` (the default) compiles in 2-3 s and searches
+    about 1.6x faster than ``-O0``, which compiles in half the time and suits models of a few 10**4 states.
+    """
     spin, gcc = shutil.which("spin"), shutil.which("gcc")
     if spin is None or gcc is None:
         raise UsageError("--backend spin needs Debian's spin and gcc: apt-get install spin")
@@ -62,20 +70,19 @@ def check_spin(graph: NetGraph, options: Options = Options()) -> Verdict:
     unknown = [p for p in options.properties if p not in known]
     if unknown:
         raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
-    pm = translate(graph, options)
-    budget = options.budget
     t0 = time.perf_counter()
+    pm = translate(graph, options)
+    phases = {"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "replay_s": 0.0}
+    budget = options.budget
     deadline = None if budget.timeout is None else t0 + budget.timeout
     depth_limit = budget.max_depth if budget.max_depth is not None else DEFAULT_DEPTH
-    gcc_flags = list(GCC_FLAGS)
+    gcc_flags = [optimize, *GCC_FLAGS[1:]]
     if budget.max_memory is not None:
         gcc_flags.append(f"-DMEMLIM={max(1, budget.max_memory // (1 << 20))}")
     pan_flags = [f"-m{depth_limit}", *PAN_FLAGS]
-    single = len(pm.properties) == 1 and pm.properties != ["no-deadlock"]
-    if single:  # stop at the first error (pan's -e would ignore -c1)
+    first = options.first_violation
+    if first:  # stop at the first error (pan's -e would ignore -c1)
         pan_flags = [f for f in pan_flags if f not in ("-c0", "-e")] + ["-c1"]
-    if "no-deadlock" not in pm.properties:
-        pan_flags.append("-E")  # invalid end states are not asked for
     stats = {"states": 0, "transitions": 0, "depth": 0}
     findings: dict[str, tuple] = {}
     disagreements: list[str] = []
@@ -84,34 +91,38 @@ def check_spin(graph: NetGraph, options: Options = Options()) -> Verdict:
         try:
             with open(os.path.join(tmp, "model.pml"), "w", encoding="utf-8") as fh:
                 fh.write(pm.text)
-            r = _run([spin, "-a", "model.pml"], tmp, deadline)
+            t = time.perf_counter()
+            r = _run([spin, *SPIN_FLAGS, "model.pml"], tmp, deadline)
             if r.returncode != 0:
                 raise UsageError(f"spin -a rejected the exported model: {(r.stdout + r.stderr).strip()[:2000]}")
             r = _run([gcc, *gcc_flags, "-o", "pan", "pan.c"], tmp, deadline)
             if r.returncode != 0:
                 raise UsageError(f"gcc could not compile SPIN's verifier: {r.stderr.strip()[:2000]}")
-            r = _run(["./pan", *pan_flags], tmp, deadline)
+            phases["compile_s"] = time.perf_counter() - t
+            t = time.perf_counter()
+            try:
+                r = _run(["./pan", *pan_flags], tmp, deadline)
+            finally:
+                phases["search_s"] = time.perf_counter() - t
             out = r.stdout + r.stderr
             stats = _stats(out)
             if "max search depth too small" in out:
                 complete, stopped_by = False, "depth"
             if "out of memory" in out or "reached -DMEMLIM" in out:
                 complete, stopped_by = False, "max-memory"
+            t = time.perf_counter()
             for number, kind, assertion in _errors(out):
-                if kind == "deadlock" and "no-deadlock" in findings:
-                    continue
-                trail = _run([spin, "-DREPLAY", "-t" if single else f"-t{number}", "model.pml"], tmp, deadline)
-                events, edge = parse_trail(pm, trail.stdout)
-                if kind == "deadlock":
-                    findings["no-deadlock"] = (events, _DEADLOCK_TEXT, _DEADLOCK_DETAIL)
-                elif assertion is not None:
-                    prop, text, detail = pm.asserts[assertion]
-                    if prop == "bounded-fifo" and edge is not None:
-                        link = graph.edge(edge)
-                        text = f"{link.src} -> {link.dst} never holds more than {pm.model.sem.capacity} messages"
-                    findings.setdefault(prop, (events, text, detail))
-                else:
+                if kind != "assertion" or assertion is None:
                     disagreements.append(f"pan error {number} names no assertion of the model")
+                    continue
+                trail = _run([spin, "-DREPLAY", "-t" if first else f"-t{number}", "model.pml"], tmp, deadline)
+                events, edge = parse_trail(pm, trail.stdout)
+                prop, text, detail = pm.asserts[assertion]
+                if prop == "bounded-fifo" and edge is not None:
+                    link = graph.edge(edge)
+                    text = f"{link.src} -> {link.dst} never holds more than {pm.model.sem.capacity} messages"
+                findings.setdefault(prop, (events, text, detail))
+            phases["replay_s"] = time.perf_counter() - t
         except _Timeout:
             complete, stopped_by = False, "timeout"
     results = []
@@ -132,12 +143,26 @@ def check_spin(graph: NetGraph, options: Options = Options()) -> Verdict:
     coverage = {"complete": complete, "stopped_by": stopped_by, "frontier": 0,
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
                 "bytes_per_state": stats.get("vector")}
-    extra: dict = {"spin": {"gcc_flags": gcc_flags, "pan_flags": pan_flags,
+    extra: dict = {"spin": {"spin_flags": list(SPIN_FLAGS), "gcc_flags": gcc_flags, "pan_flags": pan_flags,
                             "not_covered": [] if options.properties else [p for p in known if p not in pm.properties]}}
     if disagreements:
         extra["spin"]["disagreements"] = disagreements
-    return Verdict(verdict, results, stats["states"], stats["transitions"], stats["depth"], options.mode.value,
-                   model.max_delay, "spin", _assumptions(model), {}, coverage, time.perf_counter() - t0, extra)
+    return SpinVerdict(verdict, results, stats["states"], stats["transitions"], stats["depth"], options.mode.value,
+                       model.max_delay, "spin", _assumptions(model), {}, coverage, time.perf_counter() - t0, extra,
+                       phases={k: round(v, 3) for k, v in phases.items()})
+
+
+@dataclass
+class SpinVerdict(Verdict):
+    """A :class:`Verdict` whose JSON ``timing`` also splits SPIN's wall time: export, compile (spin -a and gcc),
+    search (pan) and replay (spin -t of each trail)."""
+
+    phases: dict = field(default_factory=dict)
+
+    def to_json(self) -> dict:
+        out = super().to_json()
+        out["timing"].update(self.phases)
+        return out
 
 
 def _assumptions(model) -> list[str]:

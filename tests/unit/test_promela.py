@@ -1,4 +1,7 @@
-"""The Promela export and the SPIN backend: an independent translation that must agree with the native checker."""
+"""The Promela export and the SPIN backend: an independent translation that must agree with the native checker.
+
+Agreement on the shipped specs, every mutant and random networks: tests/integration/test_spin_agreement.py.
+"""
 
 from __future__ import annotations
 
@@ -8,16 +11,15 @@ import pytest
 
 import hexnet
 from hexnet.errors import UsageError
-from hexnet.semantics import Mode
-from verify.check import Options, check
+from hexnet.semantics import EventKind, Mode, Percept
+from verify.check import Options
 from verify.model import Model
+from verify.search import explore
 from verify.promela import export_promela, translate
 
 needs_spin = pytest.mark.skipif(shutil.which("spin") is None or shutil.which("gcc") is None,
                                 reason="spin or gcc not installed")
 
-SPECS = ["spec/hexapod.yaml", "spec/dante2.yaml", "tests/specs/hexapod_no_support.yaml",
-         "tests/specs/hexapod_paper_literal.yaml"]
 SAFETY = ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-leg-recovered-twice",
           "bounded-fifo", "no-deadlock")
 
@@ -61,27 +63,9 @@ def test_properties_select_the_assertions():
     assert [a[0] for a in pm.asserts] == ["cog-in-support"]
 
 
-@needs_spin
-@pytest.mark.parametrize("path", SPECS)
-def test_spin_agrees_with_native(path):
-    from verify.spin import check_spin
-
-    g = graph(path)
-    options = Options(properties=SAFETY)
-    native = check(g, options)
-    spin = check_spin(g, options)
-    assert spin.backend == "spin"
-    assert {p.name: p.holds for p in spin.properties} == {p.name: p.holds for p in native.properties}
-    assert spin.exit_code == native.exit_code
-    assert spin.states == native.states + 1  # SPIN also stores the state before init's first step
-    assert "disagreements" not in spin.extra["spin"]
-    model = Model(g)
-    for p in spin.properties:
-        if p.holds is False:
-            _assert_replays(model, p)
-
-
-def _assert_replays(model: Model, prop) -> None:
+def assert_replays(model: Model, prop) -> None:
+    """SPIN's trail, rebuilt as native events, is possible step by step and ends violating ``prop``
+    (the same check as tests/integration/test_spin_agreement.py)."""
     cex = prop.counterexample
     assert cex is not None
     s = model.initial()
@@ -89,8 +73,9 @@ def _assert_replays(model: Model, prop) -> None:
     for step in cex.steps:
         assert step.event in model.events(s), step.text
         s, overflow = model.step(s, step.event)
-    if prop.name == "no-deadlock":
-        assert not model.events(s)
+    if prop.name == "no-deadlock":  # the native definition: nothing but a bump or a slip can happen
+        assert all(ev.kind is EventKind.PERCEPT and ev.percept in (Percept.BUMP, Percept.SLIP)
+                   for ev in model.events(s))
     elif prop.name == "bounded-fifo":
         assert overflow
     else:
@@ -102,10 +87,11 @@ def test_spin_unbounded_delay_violation_replays_natively():
     from verify.spin import check_spin
 
     g = graph("tests/specs/hexapod_paper_literal.yaml")
-    options = Options(properties=("free-contact-exclusive",), max_delay=None)
+    # The whole unbounded-delay state space is large: stop at the first violation, as the native soak test does.
+    options = Options(properties=("free-contact-exclusive",), max_delay=None, first_violation=True)
     spin = check_spin(g, options)
     assert spin.verdict == "violated" and spin.max_delay is None
-    _assert_replays(Model(g, max_delay=None), spin.properties[0])
+    assert_replays(Model(g, max_delay=None), spin.properties[0])
 
 
 @needs_spin
@@ -116,3 +102,53 @@ def test_spin_timeout_is_inconclusive():
     v = check_spin(graph("spec/dante2.yaml"), Options(properties=SAFETY, budget=Budget(timeout=0.05)))
     assert v.verdict == "inconclusive" and v.exit_code == 3
     assert all(p.holds is None for p in v.properties)
+
+
+def test_no_deadlock_is_the_native_definition_not_promela_end_states():
+    """NETEV, asserted after every event, is the disjunction of the non-environment options' guards."""
+    g = graph("tests/specs/mutants/gait_adjacent.yaml")
+    text = export_promela(g, Options(properties=("no-deadlock",)))
+    netev = next(line for line in text.splitlines() if line.startswith("#define NETEV"))
+    loop = [line for line in text.splitlines() if line.lstrip().startswith(":: d_step {")]
+    env = [line for line in loop if line.endswith("(environment) */")]
+    assert env and all(("percept slip" in line or "percept bump" in line) for line in env)
+    for line in loop:
+        guard = line.split("d_step { ", 1)[1].split(" -> ", 1)[0]
+        assert (f"({guard})" in netev) is (line not in env), line
+    assert "assert(hx[0] || REPLAY_ON || NETEV)" in text
+
+
+def test_the_start_state_is_the_native_one_even_when_the_network_never_rests():
+    """contact_leg exhibiting free_leg, which inhibits it back, oscillates: the start has messages in flight."""
+    g = graph("tests/specs/mutants/arbitration_exhibit.yaml")
+    start = Model(g, symmetry=False).initial().net
+    pm = translate(g)
+    assert any(start.chans[e] for e in pm.tracked)
+    for t, e in enumerate(pm.tracked):
+        assert (f"qn[{t}] = {len(start.chans[e])};" in pm.text) is bool(start.chans[e])
+    assert "settle();\n    /* start at rest" not in pm.text
+
+
+@needs_spin
+def test_one_property_explores_the_same_states():
+    """SPIN would hide raise_legs' previous group, read only by no-leg-recovered-twice: spin -o2 keeps it."""
+    from verify.spin import check_spin
+
+    g = graph("spec/hexapod.yaml")
+    states = explore(Model(g, symmetry=False)).states
+    for prop in ("cog-in-support", "no-deadlock"):
+        v = check_spin(g, Options(properties=(prop,)), optimize="-O0")
+        assert v.verdict == "holds" and v.states == states + 1, prop
+
+
+@needs_spin
+def test_spin_reports_export_compile_and_search_time():
+    from verify.spin import check_spin
+
+    v = check_spin(graph("tests/specs/mutants/no_support.yaml"), Options(properties=("adjacent-never-both-free",)),
+                   optimize="-O0")
+    timing = v.to_json()["timing"]
+    assert {"seconds", "export_s", "compile_s", "search_s", "replay_s"} <= set(timing)
+    assert timing["compile_s"] > 0 and timing["search_s"] > 0 and timing["replay_s"] > 0
+    assert v.extra["spin"]["spin_flags"] == ["-a", "-o2"] and "-O0" in v.extra["spin"]["gcc_flags"]
+    assert_replays(Model(graph("tests/specs/mutants/no_support.yaml"), symmetry=False), v.properties[0])

@@ -1,0 +1,145 @@
+"""Both backends agree on every verdict: the shipped specs, every mutant, and random small networks.
+
+SPIN decides the safety properties (every invariant, ``bounded-fifo`` and ``no-deadlock`` in the native
+sense: some event other than a bump or a slip is possible) on the exported Promela model; the native
+checker decides them on ``hexnet.semantics``. Per model, pan is compiled once and searches all of them.
+Beyond verdicts, SPIN's stored states must be exactly the native checker's without symmetry reduction
+(SPIN has none) plus SPIN's own start state, and every SPIN trail must replay in the native model to a
+state that violates its property.
+
+``bump-response``, ``every-leg-recovers`` and the gait properties are outside the export (see
+:mod:`verify.promela`): for the mutants whose expected property is one of them (no_bump_reflex,
+late_bump_reflex: bump-response; never_release_contact: every-leg-recovers), agreement is on the safety
+properties only, which never_release_contact also violates (no-deadlock).
+
+Where ``spin`` or ``gcc`` is missing, every test here is skipped with that reason.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import shutil
+
+import pytest
+from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
+
+import hexnet
+from hexnet.semantics import EventKind, Percept
+from hexnet.testing.strategies import spec_documents, to_yaml
+from verify.check import Options, check
+from verify.model import Environment, Model
+from verify.promela import COVERED_BUILTINS
+from verify.search import Budget, explore
+
+pytestmark = pytest.mark.skipif(shutil.which("spin") is None or shutil.which("gcc") is None,
+                                reason="spin or gcc not installed (apt-get install spin gcc): "
+                                       "backend agreement not checked")
+
+SAFETY = ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-leg-recovered-twice",
+          "no-deadlock", "bounded-fifo")
+MUTANTS = pathlib.Path("tests/specs/mutants")
+EXPECTED = dict(line.split() for line in (MUTANTS / "EXPECTED").read_text().splitlines() if line.strip())
+SOAK = bool(os.environ.get("HEXNET_SOAK"))
+OPT = "-O0"  # these models have at most a few 10**4 states: compiling pan dominates, -O0 halves it
+
+
+def _spin(graph, options):
+    from verify.spin import check_spin
+
+    return check_spin(graph, options, optimize=OPT)
+
+
+def _unsymmetric_states(graph, options: Options) -> int:
+    """The native state count without symmetry reduction, which is what SPIN explores."""
+    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
+                  symmetry=False)
+    return explore(model, options.budget).states
+
+
+def assert_agree(graph, props: tuple[str, ...], **options_) -> tuple:
+    options = Options(properties=props, **options_)
+    native = check(graph, options)
+    spin = _spin(graph, options)
+    assert spin.backend == "spin"
+    assert "disagreements" not in spin.extra["spin"], spin.extra["spin"]["disagreements"]
+    assert {p.name: p.holds for p in spin.properties} == {p.name: p.holds for p in native.properties}
+    assert spin.verdict == native.verdict and spin.exit_code == native.exit_code
+    symmetric = (native.coverage.get("symmetry") or {}).get("used", False)
+    expected_states = _unsymmetric_states(graph, options) if symmetric else native.states
+    assert spin.states == expected_states + 1  # SPIN also stores the state before init's first step
+    model = Model(graph, environment=options.environment, max_delay=options.max_delay, symmetry=False)
+    for p in spin.properties:
+        if p.holds is False:
+            assert_replays(model, p)
+    return native, spin
+
+
+def assert_replays(model: Model, prop) -> None:
+    """SPIN's trail, rebuilt as native events, is possible step by step and ends violating ``prop``."""
+    cex = prop.counterexample
+    assert cex is not None, prop.name
+    s = model.initial()
+    overflow: list[int] = []
+    for step in cex.steps:
+        assert step.event in model.events(s), step.text
+        s, overflow = model.step(s, step.event)
+    if prop.name == "no-deadlock":  # the native definition: nothing but a bump or a slip can happen
+        assert all(ev.kind is EventKind.PERCEPT and ev.percept in (Percept.BUMP, Percept.SLIP)
+                   for ev in model.events(s))
+    elif prop.name == "bounded-fifo":
+        assert overflow
+    else:
+        assert prop.name in {v.name for v in model.inv.violations(s.net)}
+
+
+@pytest.mark.parametrize("path", ["spec/hexapod.yaml", "spec/dante2.yaml"])
+def test_backends_agree_on_the_shipped_specs(path):
+    native, spin = assert_agree(hexnet.compile(hexnet.load(path)), SAFETY)
+    assert native.verdict == "holds"
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_backends_agree_on_every_mutant(name):
+    graph = hexnet.compile(hexnet.load(MUTANTS / f"{name}.yaml"))
+    native, spin = assert_agree(graph, SAFETY)
+    expected = EXPECTED[name]
+    if expected in SAFETY:  # the seeded bug is caught by both, with the same property
+        assert {p.name: p.holds for p in spin.properties}[expected] is False
+    else:  # bump-response or every-leg-recovers: not in the export
+        assert expected not in COVERED_BUILTINS
+
+
+def test_every_mutant_is_compared():
+    assert sorted(EXPECTED) == sorted(p.stem for p in MUTANTS.glob("*.yaml"))
+
+
+QUIET = Environment(bumps=False, slips=False)
+CONFIGS = {"max_delay 0": (0, Environment()), "max_delay 0, no bumps or slips": (0, QUIET),
+           "max_delay 0, no slips": (0, Environment(slips=False)),
+           "max_delay 0, unguarded slips": (0, Environment(guarded_slips=False)),
+           "unbounded delay, no bumps or slips": (None, QUIET)}
+"""(max_delay, environment): unbounded delay only without bumps and slips, whose interleavings with
+messages in flight make even 2-leg networks exceed 10**5 states."""
+LIMIT = 5_000  # states: larger random networks are drawn again
+
+
+@settings(max_examples=200 if SOAK else 30, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(doc=spec_documents(min_legs=2, max_legs=3), config=st.sampled_from(sorted(CONFIGS)))
+def test_backends_agree_on_random_small_networks(doc, config):
+    """Random networks of 2-3 legs, delivery bounded (max_delay 0) or not, under four environments."""
+    delay, environment = CONFIGS[config]
+    graph = hexnet.compile(hexnet.loads(to_yaml(doc), "<random>"))
+    names = {i.name for i in Model(graph).inv.declared}
+    props = tuple(p for p in SAFETY if p in names or p in COVERED_BUILTINS)
+    small = check(graph, Options(properties=props, max_delay=delay, environment=environment,
+                                 budget=Budget(max_states=LIMIT)))
+    assume(small.coverage["complete"])  # hypothesis draws another: 30 networks are compared, each complete
+    native, spin = assert_agree(graph, props, max_delay=delay, environment=environment)
+    event(config)
+    event(f"verdict {native.verdict}, {'<100' if native.states < 100 else '<1000' if native.states < 1000 else '>=1000'} "
+          "states")
+    for p in native.properties:
+        event(f"{p.name} {'holds' if p.holds else 'violated'}")
