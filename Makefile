@@ -11,7 +11,7 @@ help:
 	@echo "make demo   - create .venv, install, lint, check, draw and walk spec/hexapod.yaml into $(OUT)/"
 	@echo "make test   - create .venv, install, run the whole test suite"
 	@echo "make bench  - run the benchmarks under bench/ (JSON on stdout)"
-	@echo "make soak   - long campaigns: 500 random networks against the reference explorer, max_delay 1"
+	@echo "make soak   - long campaigns: 500 random networks against the reference explorer, 200 native vs SPIN, max_delay 1"
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -60,7 +60,7 @@ bench: $(STAMP)
 
 soak: $(STAMP)
 	HEXNET_SOAK=1 $(BIN)/python -m pytest -q -p no:cacheprovider tests/property/test_verify_reference.py \
-	    tests/integration/test_check_mutants.py \
+	    tests/integration/test_check_mutants.py tests/integration/test_spin_agreement.py \
 	    --hypothesis-show-statistics
 	$(BIN)/hexnet check spec/hexapod.yaml --max-delay 1 --property adjacent-never-both-free \
 	    --property free-contact-exclusive --property no-deadlock
