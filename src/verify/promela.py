@@ -7,25 +7,36 @@ SPIN's verdicts can cross-check the native checker's.
 
 Covered: async mode with ``max_delay`` 0 (world events only while no relevant
 message is in flight) or unbounded; bumps and (guarded or unguarded) slips;
-the spec's gait or the free gait, without gait switching; the safety
-properties: every compiled invariant instance, ``bounded-fifo`` (an assertion)
-and ``no-deadlock`` (SPIN's invalid end states). Not covered, and refused with
-a :class:`~hexnet.errors.UsageError` when asked for: sync mode, ``max_delay``
-above 0, ``bump-response``, ``every-leg-recovers``, ``gait-cycles`` and
-``gait-switching``.
+the spec's gait or the free gait, without gait switching; reduced (sliced) or
+unreduced (``Options.reduce``) links; the safety properties: every compiled
+invariant instance, ``bounded-fifo`` and ``no-deadlock``, each an assertion.
+Not covered, and refused with a :class:`~hexnet.errors.UsageError` when asked
+for: sync mode, ``max_delay`` above 0, ``bump-response``,
+``every-leg-recovers``, ``gait-cycles`` and ``gait-switching``. SPIN does no
+symmetry reduction: it explores the native model without it.
 
-Shape: one ``init`` process; a ``d_step`` initialises and settles the network
-and delivers its first messages in link order (the native quiescent start);
-then a ``do`` loop offers one ``d_step`` per event, whose guard is the event's
-enabling condition, followed by ``settle()`` and ``check()``. The loop blocks
-only when no event is possible, so a deadlock is an invalid end state.
+Shape: one ``init`` process; a ``d_step`` sets the start state, which is the
+native checker's (``Model.initial``: ``hexnet.semantics``' quiescent start,
+written out as values; a network that never comes to rest starts, as natively,
+where the semantics stopped delivering), and checks it; then a ``do`` loop
+offers one ``d_step`` per event class, whose guard is the event's enabling
+condition, followed by ``settle()`` and ``check()``. One process, so SPIN's
+partial-order reduction has nothing to prune.
+
+``no-deadlock`` is the native definition, not Promela's end states: ``NETEV``
+is the disjunction of the guards of every option but the environment's (bump,
+slip), generated from the same list as the loop's options, and asserted after
+every event. (Bumps and slips are almost always enabled, so the loop itself
+would hardly ever block.) SPIN runs with ``-E``.
+
 Geometry enters as ``stable_tab``: per support bitmask, whether the CoG margin
 meets ``geometry.min_margin``. Each event prints ``HX <event>`` and each
 overflow ``HX overflow <link>``, so ``spin -DREPLAY -t`` (which replays a whole
 trail, assertions disabled) maps back to :class:`~hexnet.semantics.Event` s
-(:func:`parse_trail`); assertion ``n`` names itself in pan's report as ``hx[n]``. Each property's assertions fire
-at most once per search (``hidden`` report flags), so ``pan -c0 -e`` leaves
-one trail per violated property.
+(:func:`parse_trail`); assertion ``n`` names itself in pan's report as
+``hx[n]``, first in its expression (pan truncates long ones). Each property's
+assertions fire at most once per search (``hidden`` report flags), so ``pan
+-c0 -e`` leaves one trail per violated property.
 """
 
 from __future__ import annotations

@@ -1,10 +1,11 @@
 """``check --backend spin``: the same safety check, decided by SPIN on the exported Promela model.
 
 The model (:mod:`verify.promela`) is compiled and searched exhaustively (depth
-first, no partial-order reduction, so its stored states are the native
-checker's plus SPIN's start state). ``pan -c0 -e`` keeps searching after an
-error and writes a trail per violated property; each trail is replayed with
-``spin -t`` and its ``HX`` event markers are rebuilt into a native
+first; ``spin -o2`` keeps write-only variables and the model is one process, so
+its stored states are exactly the native checker's without symmetry reduction,
+plus SPIN's start state, whichever properties are selected). ``pan -c0 -e`` keeps
+searching after an error and writes a trail per violated property; each trail is
+replayed with ``spin -t`` and its ``HX`` event markers are rebuilt into a native
 :class:`~verify.counterexample.Counterexample`. Trails come from a depth-first
 search, so they are valid but not shortest (the native backend's are).
 
