@@ -69,7 +69,7 @@ class GaitPlanner:
 
     The path is the strip the feet will cross (the tread plus ``corridor`` either side) from the
     rear feet to ``lookahead`` metres ahead of the body centre. It is *clear* when nothing in it
-    stands more than ``clear_height`` above the strip's median ground, and rough otherwise (or
+    stands more than ``clear_height`` above the strip's ground (5th percentile across it), and rough otherwise (or
     when part of it is beyond the sensing range). A switch to ``fast`` needs the path clear;
     the switch back to ``rough`` happens as soon as it is not. The planner also sets the pace that
     goes with each gait (``move_body.body_speed``): ``speeds`` gives it for the gaits that walk
@@ -88,7 +88,7 @@ class GaitPlanner:
         self.speeds = {"tripod": 0.06} if speeds is None else dict(speeds)
 
     def roughness(self, obs: Observation) -> float:
-        """Height of the tallest obstacle over the median ground of the path ahead (inf if unseen)."""
+        """Height of the tallest obstacle over the ground of the path ahead (inf if unseen)."""
         bx, by = obs.body.position[0], obs.body.position[1]
         x0 = bx + min(h[0] for h in obs.homes) - obs.stride / 2
         x1 = bx + self.lookahead
@@ -98,8 +98,10 @@ class GaitPlanner:
         w = obs.map.window(x0, x1, by - half, by + half)
         if not w.size:
             return math.inf
-        # Ground level per column (x) so that a slope is not mistaken for a rock.
-        base = np.median(w, axis=0) if w.ndim == 2 else np.median(w)
+        # Ground level per column (x), so that a slope is not mistaken for a rock: the 5th
+        # percentile across the strip, the ground between the rocks (a median sits on the rock
+        # tops of a dense field and takes it for clear ground).
+        base = np.percentile(w, 5, axis=0) if w.ndim == 2 else np.percentile(w, 5)
         return float(np.max(w - base))
 
     def plan(self, obs: Observation) -> list[Setting]:
