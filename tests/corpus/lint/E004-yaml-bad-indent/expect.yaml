@@ -1,0 +1,5 @@
+# YAML-level trap: bad-indent
+intent: E004
+exit: 2
+diagnostics:
+  - {code: E004, line: 4, col: 2}

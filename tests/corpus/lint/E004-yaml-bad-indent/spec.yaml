@@ -1,0 +1,4 @@
+version: 1
+robot:
+  legs: 6
+ legs2: 4

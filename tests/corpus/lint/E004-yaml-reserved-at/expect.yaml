@@ -1,0 +1,5 @@
+# YAML-level trap: reserved-at
+intent: E004
+exit: 2
+diagnostics:
+  - {code: E004, line: 2, col: 7}

@@ -1,0 +1,2 @@
+robot: {legs: 6
+behaviors: {}

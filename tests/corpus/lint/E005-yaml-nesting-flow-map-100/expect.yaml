@@ -1,0 +1,5 @@
+# YAML-level trap: nesting-flow-map-100
+intent: E005
+exit: 2
+diagnostics:
+  - {code: E005, line: 1, col: 256}

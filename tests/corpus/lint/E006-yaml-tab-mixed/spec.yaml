@@ -1,0 +1,3 @@
+version: 1
+robot:
+  	legs: 6

@@ -1,0 +1,5 @@
+# hexapod with: adjacency-pair-scalar
+intent: E101
+exit: 1
+diagnostics:
+  - {code: E101, line: 17, col: 23}

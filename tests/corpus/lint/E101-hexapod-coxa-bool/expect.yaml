@@ -1,0 +1,5 @@
+# hexapod with: coxa-bool
+intent: E101
+exit: 1
+diagnostics:
+  - {code: E101, line: 33, col: 17}

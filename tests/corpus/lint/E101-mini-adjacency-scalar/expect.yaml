@@ -1,0 +1,5 @@
+# mini with: adjacency-scalar
+intent: E101
+exit: 1
+diagnostics:
+  - {code: E101, line: 5, col: 14}

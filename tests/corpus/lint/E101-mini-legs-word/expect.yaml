@@ -1,0 +1,5 @@
+# mini with: legs-word
+intent: E101
+exit: 1
+diagnostics:
+  - {code: E101, line: 4, col: 9}

@@ -1,0 +1,5 @@
+# mini with: link-is-scalar
+intent: E101
+exit: 1
+diagnostics:
+  - {code: E101, line: 21, col: 5}

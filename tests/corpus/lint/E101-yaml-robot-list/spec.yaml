@@ -1,0 +1,3 @@
+version: 1
+robot: [1]
+behaviors: {}

@@ -1,0 +1,5 @@
+# YAML-level trap: robot-scalar
+intent: E101
+exit: 1
+diagnostics:
+  - {code: E101, line: 2, col: 8}

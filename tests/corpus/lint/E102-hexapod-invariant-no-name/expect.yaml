@@ -1,0 +1,5 @@
+# hexapod with: invariant-no-name
+intent: E102
+exit: 1
+diagnostics:
+  - {code: E102, line: 142, col: 5}

@@ -1,0 +1,5 @@
+# hexapod with: no-robot-legs
+intent: E102
+exit: 1
+diagnostics:
+  - {code: E102, line: 16, col: 3}

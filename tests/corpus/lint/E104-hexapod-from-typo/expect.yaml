@@ -1,0 +1,5 @@
+# hexapod with: from-typo
+intent: E104
+exit: 1
+diagnostics:
+  - {code: E104, line: 98, col: 13}

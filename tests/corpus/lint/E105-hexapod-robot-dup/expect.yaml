@@ -1,0 +1,5 @@
+# hexapod with: robot-dup
+intent: E105
+exit: 2
+diagnostics:
+  - {code: E105, line: 16, col: 3}

@@ -1,0 +1,5 @@
+# mini with: behavior-dup
+intent: E105
+exit: 2
+diagnostics:
+  - {code: E105, line: 16, col: 3}

@@ -1,0 +1,5 @@
+# mini with: top-dup
+intent: E105
+exit: 2
+diagnostics:
+  - {code: E105, line: 2, col: 1}

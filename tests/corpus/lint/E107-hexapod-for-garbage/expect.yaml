@@ -1,0 +1,5 @@
+# hexapod with: for-garbage
+intent: E107
+exit: 1
+diagnostics:
+  - {code: E107, line: 98, col: 75}

@@ -1,0 +1,5 @@
+# hexapod with: inv-lambda
+intent: E107
+exit: 1
+diagnostics:
+  - {code: E107, line: 143, col: 13}

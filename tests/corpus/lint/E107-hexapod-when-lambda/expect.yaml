@@ -1,0 +1,5 @@
+# hexapod with: when-lambda
+intent: E107
+exit: 1
+diagnostics:
+  - {code: E107, line: 98, col: 101}

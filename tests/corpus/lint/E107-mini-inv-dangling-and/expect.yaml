@@ -1,0 +1,5 @@
+# mini with: inv-dangling-and
+intent: E107
+exit: 1
+diagnostics:
+  - {code: E107, line: 26, col: 46}

@@ -1,0 +1,5 @@
+# mini with: when-lambda
+intent: E107
+exit: 1
+diagnostics:
+  - {code: E107, line: 21, col: 101}

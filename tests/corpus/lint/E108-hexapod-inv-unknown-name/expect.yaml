@@ -1,0 +1,5 @@
+# hexapod with: inv-unknown-name
+intent: E108
+exit: 1
+diagnostics:
+  - {code: E108, line: 143, col: 25}

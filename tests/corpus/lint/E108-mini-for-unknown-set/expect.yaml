@@ -1,0 +1,5 @@
+# mini with: for-unknown-set
+intent: E108
+exit: 1
+diagnostics:
+  - {code: E108, line: 21, col: 75}

@@ -1,0 +1,5 @@
+# hexapod with: legs-negative
+intent: E110
+exit: 1
+diagnostics:
+  - {code: E110, line: 15, col: 9}

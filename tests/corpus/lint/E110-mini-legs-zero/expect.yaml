@@ -1,0 +1,5 @@
+# mini with: legs-zero
+intent: E110
+exit: 1
+diagnostics:
+  - {code: E110, line: 4, col: 9}

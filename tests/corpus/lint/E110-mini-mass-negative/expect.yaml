@@ -1,0 +1,5 @@
+# mini with: mass-negative
+intent: E110
+exit: 1
+diagnostics:
+  - {code: E110, line: 11, col: 11}

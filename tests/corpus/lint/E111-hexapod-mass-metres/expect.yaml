@@ -1,0 +1,5 @@
+# hexapod with: mass-metres
+intent: E111
+exit: 1
+diagnostics:
+  - {code: E111, line: 30, col: 11}

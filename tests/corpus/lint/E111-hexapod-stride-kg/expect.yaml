@@ -1,0 +1,5 @@
+# hexapod with: stride-kg
+intent: E111
+exit: 1
+diagnostics:
+  - {code: E111, line: 28, col: 13}

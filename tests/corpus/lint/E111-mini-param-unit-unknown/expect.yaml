@@ -1,0 +1,6 @@
+# mini with: param-unit-unknown
+intent: E111
+exit: 1
+diagnostics:
+  - {code: E111, line: 18, col: 30}
+  - {code: E111, line: 18, col: 43}

@@ -1,0 +1,5 @@
+# mini with: stride-furlongs
+intent: E111
+exit: 1
+diagnostics:
+  - {code: E111, line: 9, col: 13}

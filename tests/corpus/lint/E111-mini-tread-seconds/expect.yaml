@@ -1,0 +1,5 @@
+# mini with: tread-seconds
+intent: E111
+exit: 1
+diagnostics:
+  - {code: E111, line: 8, col: 12}

@@ -1,0 +1,5 @@
+# hexapod with: kind-excite
+intent: E112
+exit: 1
+diagnostics:
+  - {code: E112, line: 98, col: 55}

@@ -1,0 +1,5 @@
+# hexapod with: dup-invariant
+intent: E113
+exit: 1
+diagnostics:
+  - {code: E113, line: 143, col: 11}

@@ -1,0 +1,6 @@
+# hexapod with: empty-template
+intent: E201
+exit: 1
+diagnostics:
+  - {code: W206, line: 49, col: 3}
+  - {code: E201, line: 98, col: 70}

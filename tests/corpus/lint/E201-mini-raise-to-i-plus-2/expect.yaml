@@ -1,0 +1,7 @@
+# mini with: raise-to-i-plus-2
+intent: E201
+exit: 1
+diagnostics:
+  - {code: E202, line: 16, col: 3}
+  - {code: E201, line: 22, col: 29}
+  - {code: E201, line: 22, col: 29}

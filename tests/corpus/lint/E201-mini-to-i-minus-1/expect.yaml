@@ -1,0 +1,6 @@
+# mini with: to-i-minus-1
+intent: E201
+exit: 1
+diagnostics:
+  - {code: W206, line: 16, col: 3}
+  - {code: E201, line: 21, col: 32}

@@ -1,0 +1,5 @@
+# hexapod with: repeated-pair
+intent: E205
+exit: 1
+diagnostics:
+  - {code: E205, line: 17, col: 71}

@@ -1,0 +1,5 @@
+# mini with: triple
+intent: E205
+exit: 1
+diagnostics:
+  - {code: E205, line: 5, col: 15}

@@ -1,0 +1,8 @@
+# hexapod with: pairs
+intent: E301
+exit: 1
+diagnostics:
+  - {code: E301, line: 131, col: 11}
+  - {code: E302, line: 131, col: 11}
+  - {code: E301, line: 131, col: 27}
+  - {code: E302, line: 131, col: 27}

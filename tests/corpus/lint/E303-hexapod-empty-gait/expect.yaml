@@ -1,0 +1,5 @@
+# hexapod with: empty-gait
+intent: E303
+exit: 1
+diagnostics:
+  - {code: E303, line: 137, col: 3}

@@ -1,0 +1,5 @@
+# hexapod with: empty-group
+intent: E303
+exit: 1
+diagnostics:
+  - {code: E303, line: 138, col: 25}

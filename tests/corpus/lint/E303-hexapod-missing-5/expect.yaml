@@ -1,0 +1,5 @@
+# hexapod with: missing-5
+intent: E303
+exit: 1
+diagnostics:
+  - {code: E303, line: 137, col: 3}

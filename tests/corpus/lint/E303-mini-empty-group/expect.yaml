@@ -1,0 +1,5 @@
+# mini with: empty-group
+intent: E303
+exit: 1
+diagnostics:
+  - {code: E303, line: 24, col: 23}

@@ -1,0 +1,5 @@
+# mini with: stride-2m
+intent: E305
+exit: 1
+diagnostics:
+  - {code: E305, line: 9, col: 13}

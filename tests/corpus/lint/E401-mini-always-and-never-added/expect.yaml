@@ -1,0 +1,5 @@
+# mini with: always-and-never-added
+intent: E401
+exit: 1
+diagnostics:
+  - {code: E401, line: 26, col: 5}

@@ -1,0 +1,5 @@
+# hexapod with: name-off
+intent: W106
+exit: 1
+diagnostics:
+  - {code: W106, line: 7, col: 7}

@@ -1,0 +1,5 @@
+# mini with: name-sexagesimal
+intent: W106
+exit: 1
+diagnostics:
+  - {code: W106, line: 2, col: 7}

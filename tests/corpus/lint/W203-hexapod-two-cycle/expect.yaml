@@ -1,0 +1,5 @@
+# hexapod with: two-cycle
+intent: W203
+exit: 1
+diagnostics:
+  - {code: W203, line: 99, col: 5}

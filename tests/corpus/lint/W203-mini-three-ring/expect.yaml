@@ -1,0 +1,5 @@
+# mini with: three-ring
+intent: W203
+exit: 1
+diagnostics:
+  - {code: W203, line: 24, col: 5}

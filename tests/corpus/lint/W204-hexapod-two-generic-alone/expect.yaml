@@ -1,0 +1,6 @@
+# hexapod with: two-generic-alone
+intent: W204
+exit: 1
+diagnostics:
+  - {code: W204, line: 39, col: 3}
+  - {code: W204, line: 40, col: 3}

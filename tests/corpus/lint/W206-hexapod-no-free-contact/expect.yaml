@@ -1,0 +1,5 @@
+# hexapod with: no-free-contact
+intent: W206
+exit: 1
+diagnostics:
+  - {code: W206, line: 49, col: 3}

@@ -1,0 +1,5 @@
+# mini with: free-contact-one-leg
+intent: W206
+exit: 1
+diagnostics:
+  - {code: W206, line: 16, col: 3}

@@ -1,0 +1,6 @@
+# mini with: wrap-around
+intent: W304
+exit: 1
+diagnostics:
+  - {code: E303, line: 24, col: 3}
+  - {code: W304, line: 24, col: 40}
