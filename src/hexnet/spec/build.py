@@ -194,7 +194,8 @@ class _Builder:
         doc = self.text(top.items.get("doc"), "doc")
         before = sum(d.severity is Severity.ERROR for d in self.diags)
         robot = self.robot(top.items.get("robot"), top.span)
-        self.robot_ok = sum(d.severity is Severity.ERROR for d in self.diags) == before
+        # A missing robot section is reported with the top level's keys (E102), before this count.
+        self.robot_ok = "robot" in top.items and sum(d.severity is Severity.ERROR for d in self.diags) == before
         behaviors = self.behaviors(top.items.get("behaviors"), robot)
         gaits = self.gaits(top.items.get("gaits"), robot)
         self.check_gait_params(behaviors, gaits)

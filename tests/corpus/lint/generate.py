@@ -375,12 +375,8 @@ def traps() -> list[tuple[str, str, bytes]]:
 
 # -- known bugs: the case records the diagnostics lint should give (the spurious codes removed)
 #    and carries ``xfail``; the test marks it xfail(strict=True) until the bug is fixed.
-SPURIOUS_E302 = ("a spec without 'robot' still gets the gait checks: E302 'CoG margin -inf m < min_margin "
-                 "0.000 m' for every gait group, a consequence of the missing robot, not a finding")
-KNOWN_BUGS: dict[str, tuple[str, set[str]]] = {
-    "E102-yaml-no-robot": (SPURIOUS_E302, {"E302"}),
-    "E103-yaml-top-robott": (SPURIOUS_E302, {"E302"}),
-}
+#    (Found and fixed: a spec without 'robot' got E302 for every gait group from the default robot.)
+KNOWN_BUGS: dict[str, tuple[str, set[str]]] = {}
 
 # -- built at run time: (intent, label, build recipe, extra lint args) ------------------------
 BUILDS: list[tuple[str, str, dict, list[str]]] = [
