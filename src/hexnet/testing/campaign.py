@@ -13,7 +13,14 @@ Faults follow the checker's environment assumption where it states one: slips an
 crumbling footholds happen one at a time and only under a leg whose neighbours all
 stand, none selected for lifting or exhibited free (:func:`hexnet.run.simulate` and
 ``verify.model.Environment.guarded_slips`` state the same guard). A planned slip the
-guard refuses is retried for :data:`GUARD_WAIT_S` seconds, then counted as skipped.
+guard refuses is retried for :data:`GUARD_WAIT_S` seconds, then counted as not injected.
+A stuck servo strikes a leg in the air (a supporting leg whose servos stop while the body
+moves is dragged off its foothold: a slip the guard excludes); a planned one waits the same
+way for its leg to lift.
+
+Shrinking: the first failing scenario is shrunk greedily (:func:`shrink`), a bounded number
+of walks: cut the walk just after the violation, drop faults, switches and delay windows one
+at a time, then try flat ground, seed 0, no delays.
 """
 
 from __future__ import annotations
@@ -62,8 +69,11 @@ class Outcome:
 class FaultyWorld:
     """A world wrapper that injects sensor dropouts and stuck servos, and forwards everything else.
 
-    ``dropout(leg, until)``: until simulated time ``until`` the leg's sensors repeat the reading
-    they had when the dropout began. ``stick(leg, until)``: until then the leg's servo holds the
+    ``dropout(leg, until)``: until simulated time ``until`` the leg's foot sensors (contact, force,
+    bump, clearance) repeat the reading they had when the dropout began; its joint encoders (foot
+    position, reach) keep reading. (With the encoders frozen too, contact_leg tracks a stale foot
+    position, can lift a planted foot off the ground, and the network senses a slip beside a leg in
+    the air: outside the checker's environment assumption. README, "Property campaigns".) ``stick(leg, until)``: until then the leg's servo holds the
     reference it was last commanded, whatever the executor commands.
     """
 
@@ -97,7 +107,8 @@ class FaultyWorld:
         if self._stale:
             legs = list(s.legs)
             for leg, (_until, reading) in self._stale.items():
-                legs[leg] = reading
+                legs[leg] = replace(legs[leg], contact=reading.contact, force=reading.force, bump=reading.bump,
+                                    clearance=reading.clearance)
             s = replace(s, legs=tuple(legs))
         self._last = s
         return s
@@ -221,7 +232,15 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
                 faulty.dropout(f.leg, f.t + f.duration)
                 injected[f.kind] += 1
             elif f.kind == "stuck":
-                faulty.stick(f.leg, f.t + f.duration)
+                # Only a leg in the air: a supporting leg whose servos stop while the body moves is
+                # dragged off its foothold, a slip beside whatever leg is lifting (outside the guard).
+                if ex.state.phase[f.leg] is Phase.SUPPORT:
+                    if now - f.t < GUARD_WAIT_S:
+                        still.append(f)
+                    else:
+                        skipped[f.kind] += 1
+                    continue
+                faulty.stick(f.leg, now + f.duration)
                 injected[f.kind] += 1
             else:
                 planner_calls.append((f.t + f.duration, f))
@@ -284,15 +303,63 @@ class _Violated(Exception):
     pass
 
 
+def shrink(graph: NetGraph, scenario: Scenario, fails: Callable[[Scenario], bool], *,
+           budget: int = 150) -> tuple[Scenario, int]:
+    """A smaller scenario that still ``fails``, and the number of walks tried (at most ``budget``).
+
+    Greedy passes until none helps: drop each fault, switch and delay window (but the first);
+    then simpler values: flat terrain, seed 0, no delay or loss, the spec's start gait.
+    """
+    from hexnet.testing.scenario import TerrainSpec
+
+    runs = 0
+    best = scenario
+
+    def attempt(candidate: Scenario) -> bool:
+        nonlocal runs, best
+        if runs >= budget or candidate == best:
+            return False
+        runs += 1
+        if fails(candidate):
+            best = candidate
+            return True
+        return False
+
+    changed = True
+    while changed and runs < budget:
+        changed = False
+        for i in range(len(best.faults) - 1, -1, -1):
+            if i < len(best.faults):
+                changed |= attempt(replace(best, faults=best.faults[:i] + best.faults[i + 1:]))
+        for i in range(len(best.switches) - 1, -1, -1):
+            if i < len(best.switches):
+                changed |= attempt(replace(best, switches=best.switches[:i] + best.switches[i + 1:]))
+        for i in range(len(best.delays) - 1, 0, -1):
+            if i < len(best.delays):
+                changed |= attempt(replace(best, delays=best.delays[:i] + best.delays[i + 1:]))
+        t = best.terrain
+        for terrain in (TerrainSpec("flat", 0, t.size), replace(t, seed=0), replace(t, params=())):
+            changed |= attempt(replace(best, terrain=terrain))
+        changed |= attempt(replace(best, delays=(DelayWindow(0.0, 0.0, 0.0),)))
+        changed |= attempt(replace(best, delays=tuple(replace(w, loss=0.0) for w in best.delays)))
+        changed |= attempt(replace(best, seed=0))
+        changed |= attempt(replace(best, gait=None))
+        faults = tuple(replace(f, t=float(int(f.t))) for f in best.faults)
+        changed |= attempt(replace(best, faults=faults))
+    return best, runs
+
+
 def fuzz(graph: NetGraph, *, examples: int = 100, seed: int = 0, faults: Sequence[str] = FAULT_KINDS,
-         world: str = "kinematic", seconds: tuple[float, float] = (5.0, 30.0), shrink: bool = True,
+         world: str = "kinematic", seconds: tuple[float, float] = (5.0, 30.0), shrink_budget: int = 150,
          progress: Callable[[int, int], None] | None = None, executor_factory: Callable | None = None,
          strategy=None) -> FuzzReport:
     """Run up to ``examples`` scenarios drawn with ``seed``; stop at the first violation and shrink it.
 
     ``faults`` lists the fault kinds the scenarios may hold; ``seconds`` bounds each walk;
     ``strategy`` replaces the default :func:`hexnet.testing.strategies.scenarios` draw.
-    ``progress(done, total)`` is called after each example of the generation phase.
+    ``progress(done, total)`` is called after each example. ``shrink_budget`` bounds the walks
+    :func:`shrink` tries (0: report the failure as found). The shrunk scenario violates at least
+    one of the properties the first failure violated.
     """
     from hypothesis import HealthCheck, Phase as HPhase, Verbosity, given, settings
     from hypothesis import seed as hseed
@@ -304,40 +371,41 @@ def fuzz(graph: NetGraph, *, examples: int = 100, seed: int = 0, faults: Sequenc
     if strategy is None:
         strategy = scenarios(graph, faults=tuple(faults), seconds=seconds)
     report = FuzzReport()
-    shrinking = [False]
     t0 = time.perf_counter()
 
-    phases = [HPhase.generate] + ([HPhase.shrink] if shrink else [])
-
     @hseed(seed)
-    @settings(max_examples=examples, database=None, deadline=None, derandomize=False, phases=phases,
+    @settings(max_examples=examples, database=None, deadline=None, derandomize=False, phases=[HPhase.generate],
               suppress_health_check=list(HealthCheck), verbosity=Verbosity.quiet, report_multiple_bugs=False,
               print_blob=False)
     @given(strategy)
     def campaign(scenario: Scenario) -> None:
         out = run_scenario(graph, scenario, world, executor_factory=executor_factory)
-        if shrinking[0]:
-            report.shrink_runs += 1
-        else:
-            report.examples += 1
-            report.injected.update(out.injected)
-            report.skipped.update(out.skipped)
-            report.sim_seconds += out.sim_seconds
-            if progress is not None:
-                progress(report.examples, examples)
+        report.examples += 1
+        report.injected.update(out.injected)
+        report.skipped.update(out.skipped)
+        report.sim_seconds += out.sim_seconds
+        if progress is not None:
+            progress(report.examples, examples)
         if out.violated:
-            if report.first_failure is None:
-                report.first_failure = scenario
-            shrinking[0] = True
-            report.failure, report.failure_outcome = scenario, out
+            report.first_failure, report.failure_outcome = scenario, out
             raise _Violated(", ".join(out.names))
 
     try:
         campaign()
     except _Violated:
         pass
-    report.wall_s = time.perf_counter() - t0
-    if report.failure is not None:  # the last failing run hypothesis made is the shrunk one; recheck it
+    if report.first_failure is not None:
+        wanted = set(report.failure_outcome.names)
+
+        def fails(candidate: Scenario) -> bool:
+            return bool(wanted & set(run_scenario(graph, candidate, world, executor_factory=executor_factory).names))
+        first = report.first_failure
+        cut = min(t for t, _n, _x in report.failure_outcome.violations)
+        shorter = replace(first, seconds=min(first.seconds, round(cut + 0.5, 1)))
+        start = shorter if fails(shorter) else first
+        report.failure, report.shrink_runs = shrink(graph, start, fails, budget=shrink_budget)
+        report.shrink_runs += 1
         report.failure_outcome = run_scenario(graph, report.failure, world, executor_factory=executor_factory,
                                               record_phases=True)
+    report.wall_s = time.perf_counter() - t0
     return report

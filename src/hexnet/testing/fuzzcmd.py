@@ -37,7 +37,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "faults, gait switches) drawn with hypothesis, checking the spec's invariants in every "
         "runtime state (the monitor) and that the robot never tips over. The first violation is "
         "shrunk to a small scenario and saved as a reproducer. Faults: slip (a foot slips 1 cm), "
-        "crumble (a foothold gives way 5-20 cm), dropout (a leg's sensors repeat their last reading), "
+        "crumble (a foothold gives way 5-20 cm), dropout (a leg's foot sensors repeat their last reading), "
         "stuck (a leg's servos hold their last reference), late_planner (a set_param call, the planners' "
         "seam, lands late). Slips and crumbles follow the checker's environment assumption: one at a "
         "time, never beside a leg selected or free.",
@@ -59,7 +59,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
                       help="simulated length of each walk, in seconds (default 5:30)")
     fuzz.add_argument("--out", default="out/fuzz", metavar="DIR",
                       help="where a shrunk reproducer is written (default out/fuzz)")
-    fuzz.add_argument("--no-shrink", action="store_true", help="report the first failing scenario as found")
+    fuzz.add_argument("--shrink-budget", type=int, default=150, metavar="N",
+                      help="walks tried to shrink a failing scenario (default 150; 0 reports it as found)")
     fuzz.add_argument("--replay", metavar="FILE", help="run a saved reproducer again instead of a campaign")
     fuzz.add_argument("--format", choices=("text", "json"), default="text", help="output format (default text)")
     fuzz.set_defaults(func=cmd_fuzz)
@@ -116,7 +117,7 @@ def cmd_fuzz(args) -> int:
         kinds = parse_fault_kinds(args.faults)
         strategy = _strategy(graph, args, kinds)
         report = fuzz(graph, examples=args.examples, seed=args.seed, faults=kinds, world=args.world,
-                      seconds=args.seconds, shrink=not args.no_shrink, progress=_progress(), strategy=strategy)
+                      seconds=args.seconds, shrink_budget=args.shrink_budget, progress=_progress(), strategy=strategy)
     except UsageError as exc:
         print(f"hexnet fuzz: {exc}", file=sys.stderr)
         return EXIT_INPUT

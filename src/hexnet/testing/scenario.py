@@ -35,7 +35,8 @@ class FaultKind(str, enum.Enum):
     CRUMBLE = "crumble"
     """The foothold under a supporting foot gives way deeply (a rock breaks): the foot must seek ground."""
     DROPOUT = "dropout"
-    """A leg's sensors repeat their last reading for a while (a dropped sensor bus)."""
+    """A leg's foot sensors (contact, force, bump, clearance) repeat their last reading for a while
+    (a dropped foot-sensor bus); its joint encoders keep working."""
     STUCK = "stuck"
     """A leg's servos ignore new references for a while and hold the last one (a stuck servo)."""
     LATE_PLANNER = "late_planner"
