@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 from hexnet.errors import SemanticsError, UsageError
 from hexnet.graph import NetGraph
-from verify.check import Options, PropertyResult, Verdict, overall, property_names
+from verify.check import BUILTIN_PROPERTIES, Options, PropertyResult, Verdict, overall
 from verify.counterexample import build
 from verify.promela import parse_trail, translate
 
@@ -67,12 +67,11 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     spin, gcc = shutil.which("spin"), shutil.which("gcc")
     if spin is None or gcc is None:
         raise UsageError("--backend spin needs Debian's spin and gcc: apt-get install spin")
-    known = property_names(graph)
-    unknown = [p for p in options.properties if p not in known]
-    if unknown:
-        raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
     t0 = time.perf_counter()
-    pm = translate(graph, options)
+    pm = translate(graph, options)  # refuses unknown properties and those outside the export
+    # verify.check.property_names, from the export's model (building another Model would search automorphisms)
+    known = {i.name: (i.doc or "") for i in pm.model.inv.declared}
+    known.update(BUILTIN_PROPERTIES)
     phases = {"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "replay_s": 0.0}
     budget = options.budget
     deadline = None if budget.timeout is None else t0 + budget.timeout
