@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
+from hexnet.environment import foothold_may_give_way
 from hexnet.errors import UsageError
 from hexnet.graph import NetGraph
 from hexnet.runtime import Executor, MonitorRecord
@@ -84,18 +85,6 @@ def _gait_of(ex: Executor) -> str:
         assert isinstance(m, RaiseMemory)
         return m.pending_gait or m.gait
     return FREE_GAIT
-
-
-def _crumble_allowed(ex: Executor, neighbours) -> bool:
-    """The guard on lost footholds, as the checker states it (``verify.model.Environment.guarded_slips``):
-    no other foothold is still being regained (a non-supporting leg that raise_legs has not
-    selected), and every neighbour supports, is not selected and its free_leg is not active."""
-    sem, state = ex.sem, ex.state
-    selected = {i for k in sem.raisers for i in state.mem[k].group}  # type: ignore[union-attr]
-    if any(p is not Phase.SUPPORT and i not in selected for i, p in enumerate(state.phase)):
-        return False
-    return all(state.phase[j] is Phase.SUPPORT and j not in selected and not any(ex.acts[k] for k in sem.up[j])
-               for j in neighbours)
 
 
 def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
@@ -176,7 +165,7 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
                 gone = False  # a foothold crumbled in this tick: the network has not sensed it yet
                 for leg in range(robot.legs):
                     if ex.state.phase[leg] is Phase.SUPPORT and faults.random() < p and not gone \
-                            and _crumble_allowed(ex, robot.neighbours(leg)):
+                            and foothold_may_give_way(ex.sem, ex.state, ex.acts, leg):
                         if world.crumble(leg):
                             crumbles += 1
                             gone = True

@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 from hashlib import blake2b
 from typing import Iterable, Sequence
 
+from hexnet.environment import foothold_may_give_way
 from hexnet.graph import NetGraph
 from hexnet.invariants import Invariants, _refs
 from hexnet.semantics import Event, EventKind, Mode, NetState, Percept, Semantics, Stage
@@ -113,7 +114,6 @@ class Model:
         self._relevant_set = frozenset(relevant)
         self.sliced_edges = tuple(e for e in range(sem.n_edges) if e not in self._relevant_set)
         self._tracked = tuple(e for e in relevant if not sem.operator_edge[e])
-        self._free_leg = tuple(tuple(k for k in sem.up[leg]) for leg in range(sem.legs))
         self._groups = self._all_groups()
         self._group_spelling = {frozenset(g): g for g in reversed(list(self._groups))}
         # With max_delay 0 no world event may overtake any message: ages are always 0, not kept.
@@ -232,19 +232,7 @@ class Model:
         return found
 
     def _slip_allowed(self, net: NetState, acts: tuple[bool, ...], leg: int) -> bool:
-        sem = self.sem
-        selected = {i for k in sem.raisers for i in net.mem[k].group}  # type: ignore[union-attr]
-        if any(p is not Phase.SUPPORT and i not in selected for i, p in enumerate(net.phase)):
-            return False  # one lost foothold at a time: the last one is still being placed
-        for j in sem._adjacent[leg]:
-            if net.phase[j] is not Phase.SUPPORT:
-                return False
-            if any(acts[k] for k in self._free_leg[j]):
-                return False
-            for k in sem.raisers:
-                if j in net.mem[k].group:  # type: ignore[union-attr]
-                    return False
-        return True
+        return foothold_may_give_way(self.sem, net, acts, leg)
 
     def step(self, state: ModelState, event: Event) -> tuple[ModelState, list[int]]:
         """The successor of ``state`` by ``event`` and the relevant links whose FIFO overflowed."""
