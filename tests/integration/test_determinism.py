@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -47,3 +48,44 @@ def test_graph_text_output_is_identical_across_processes(tmp_path, suffix):
 def test_fmt_output_is_identical_across_processes():
     """Three processes formatting the hexapod print the same canonical YAML."""
     assert len({_run(["fmt", "spec/hexapod.yaml"], ROOT) for _ in range(3)}) == 1
+
+
+# -- check, run and export (issue 8, item 6): three processes, byte for byte outside `timing` ----
+
+TIMING = re.compile(rb'\n\s*"timing": \{[^{}]*\},?')
+
+
+def _without_timing(out: bytes) -> bytes:
+    """``out`` with its one ``"timing": {...}`` member cut out (it is the only wall-clock figure)."""
+    cut, n = TIMING.subn(b"", out)
+    assert n == 1, out[:400]
+    return cut
+
+
+def test_check_json_is_identical_across_processes():
+    """Three processes checking a seeded bug print the same JSON (counterexample included) but for timing."""
+    args = ["check", "tests/specs/mutants/no_support.yaml", "--property", "adjacent-never-both-free",
+            "--property", "no-deadlock", "--format", "json"]
+    outs = {_without_timing(_run(args, ROOT)) for _ in range(3)}
+    assert len(outs) == 1
+    assert b'"verdict": "violated"' in outs.pop()
+
+
+def test_run_outputs_are_identical_across_processes(tmp_path):
+    """Three processes walking the hexapod for half a minute write the same trace, metrics and summary."""
+    seen = set()
+    for k in range(3):
+        cwd = tmp_path / f"p{k}"
+        cwd.mkdir()
+        out = _run(["run", str(ROOT / "spec" / "hexapod.yaml"), "--minutes", "0.5", "--seed", "7",
+                    "--terrain", "rough", "--no-plots", "--out", "walk"], cwd)
+        trace = (cwd / "walk" / "trace.jsonl").read_bytes()
+        metrics = _without_timing((cwd / "walk" / "metrics.json").read_bytes())
+        seen.add((out, trace, metrics))
+    assert len(seen) == 1
+
+
+def test_promela_export_is_identical_across_processes():
+    """Three processes exporting the hexapod to Promela print the same model."""
+    outs = {_run(["export", "promela", "spec/hexapod.yaml"], ROOT) for _ in range(3)}
+    assert len(outs) == 1
