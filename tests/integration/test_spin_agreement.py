@@ -23,7 +23,6 @@ import shutil
 
 import pytest
 from hypothesis import HealthCheck, assume, event, given, settings
-from hypothesis import strategies as st
 
 import hexnet
 from hexnet.semantics import EventKind, Percept
@@ -54,7 +53,7 @@ def _spin(graph, options):
 def _unsymmetric_states(graph, options: Options) -> int:
     """The native state count without symmetry reduction, which is what SPIN explores."""
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
-                  symmetry=False)
+                  reduce=options.reduce, symmetry=False)
     return explore(model, options.budget).states
 
 
@@ -69,7 +68,8 @@ def assert_agree(graph, props: tuple[str, ...], **options_) -> tuple:
     symmetric = (native.coverage.get("symmetry") or {}).get("used", False)
     expected_states = _unsymmetric_states(graph, options) if symmetric else native.states
     assert spin.states == expected_states + 1  # SPIN also stores the state before init's first step
-    model = Model(graph, environment=options.environment, max_delay=options.max_delay, symmetry=False)
+    model = Model(graph, environment=options.environment, max_delay=options.max_delay, reduce=options.reduce,
+                  symmetry=False)
     for p in spin.properties:
         if p.holds is False:
             assert_replays(model, p)
@@ -100,44 +100,43 @@ def test_backends_agree_on_the_shipped_specs(path):
     assert native.verdict == "holds"
 
 
-@pytest.mark.parametrize("name", sorted(EXPECTED))
+@pytest.mark.parametrize("name", sorted(p.stem for p in MUTANTS.glob("*.yaml")))  # every mutant file
 def test_backends_agree_on_every_mutant(name):
     graph = hexnet.compile(hexnet.load(MUTANTS / f"{name}.yaml"))
     native, spin = assert_agree(graph, SAFETY)
-    expected = EXPECTED[name]
+    expected = EXPECTED.get(name)  # test_check_mutants.py checks every mutant has one
     if expected in SAFETY:  # the seeded bug is caught by both, with the same property
         assert {p.name: p.holds for p in spin.properties}[expected] is False
     else:  # bump-response or every-leg-recovers: not in the export
         assert expected not in COVERED_BUILTINS
 
 
-def test_every_mutant_is_compared():
-    assert sorted(EXPECTED) == sorted(p.stem for p in MUTANTS.glob("*.yaml"))
-
-
 QUIET = Environment(bumps=False, slips=False)
-CONFIGS = {"max_delay 0": (0, Environment()), "max_delay 0, no bumps or slips": (0, QUIET),
-           "max_delay 0, no slips": (0, Environment(slips=False)),
-           "max_delay 0, unguarded slips": (0, Environment(guarded_slips=False)),
-           "unbounded delay, no bumps or slips": (None, QUIET)}
-"""(max_delay, environment): unbounded delay only without bumps and slips, whose interleavings with
-messages in flight make even 2-leg networks exceed 10**5 states."""
+CONFIGS = {"max_delay 0": (0, Environment(), True), "max_delay 0, no bumps or slips": (0, QUIET, True),
+           "max_delay 0, no slips": (0, Environment(slips=False), True),
+           "max_delay 0, unguarded slips": (0, Environment(guarded_slips=False), True),
+           "max_delay 0, unreduced (no slicing)": (0, Environment(), False),
+           "unbounded delay, no bumps or slips": (None, QUIET, True)}
+"""(max_delay, environment, reduce): unbounded delay only without bumps and slips, whose interleavings
+with messages in flight make even 2-leg networks exceed 10**5 states."""
 LIMIT = 5_000  # states: larger random networks are drawn again
 
 
-@settings(max_examples=200 if SOAK else 30, deadline=None,
+@pytest.mark.parametrize("config", sorted(CONFIGS))
+@settings(max_examples=(200 if SOAK else 30) // len(CONFIGS) + 1, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-@given(doc=spec_documents(min_legs=2, max_legs=3), config=st.sampled_from(sorted(CONFIGS)))
-def test_backends_agree_on_random_small_networks(doc, config):
-    """Random networks of 2-3 legs, delivery bounded (max_delay 0) or not, under four environments."""
-    delay, environment = CONFIGS[config]
+@given(doc=spec_documents(min_legs=2, max_legs=3))
+def test_backends_agree_on_random_small_networks(config, doc):
+    """Random networks of 2-3 legs: delivery bounded (max_delay 0) or not, four environments, sliced or not;
+    6 configurations x 6 networks (x 34 under HEXNET_SOAK), each compared complete."""
+    delay, environment, reduce = CONFIGS[config]
     graph = hexnet.compile(hexnet.loads(to_yaml(doc), "<random>"))
     names = {i.name for i in Model(graph).inv.declared}
     props = tuple(p for p in SAFETY if p in names or p in COVERED_BUILTINS)
-    small = check(graph, Options(properties=props, max_delay=delay, environment=environment,
+    small = check(graph, Options(properties=props, max_delay=delay, environment=environment, reduce=reduce,
                                  budget=Budget(max_states=LIMIT)))
     assume(small.coverage["complete"])  # hypothesis draws another: 30 networks are compared, each complete
-    native, spin = assert_agree(graph, props, max_delay=delay, environment=environment)
+    native, spin = assert_agree(graph, props, max_delay=delay, environment=environment, reduce=reduce)
     event(config)
     event(f"verdict {native.verdict}, {'<100' if native.states < 100 else '<1000' if native.states < 1000 else '>=1000'} "
           "states")
