@@ -163,7 +163,8 @@ def conformance_machine(graph: NetGraph, *, executor_factory=None, world: str = 
     from hypothesis import strategies as st
     from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
-    from hexnet.run import _crumble_allowed, make_world
+    from hexnet.environment import foothold_may_give_way
+    from hexnet.run import make_world
     from hexnet.runtime import Executor
     from hexnet.testing.strategies import terrains
 
@@ -219,7 +220,7 @@ def conformance_machine(graph: NetGraph, *, executor_factory=None, world: str = 
 
             ex = self.ex
             if not self.unsensed and ex.state.phase[leg] is Phase.SUPPORT \
-                    and _crumble_allowed(ex, graph.spec.robot.neighbours(leg)) and self.world.crumble(leg, depth):
+                    and foothold_may_give_way(ex.sem, ex.state, ex.acts, leg) and self.world.crumble(leg, depth):
                 ex.sensors = self.world.sense()
                 self.unsensed = True
 

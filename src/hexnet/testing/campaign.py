@@ -11,8 +11,8 @@ the robot tipping over.
 
 Faults follow the checker's environment assumption where it states one: slips and
 crumbling footholds happen one at a time and only under a leg whose neighbours all
-stand, none selected for lifting or exhibited free (:func:`hexnet.run.simulate` and
-``verify.model.Environment.guarded_slips`` state the same guard). A planned slip the
+stand, none selected for lifting or exhibited free (:func:`hexnet.environment.foothold_may_give_way`, the
+guard ``verify`` explores slips under). A planned slip the
 guard refuses is retried for :data:`GUARD_WAIT_S` seconds, then counted as not injected.
 A stuck servo strikes a leg in the air (a supporting leg whose servos stop while the body
 moves is dragged off its foothold: a slip the guard excludes); a planned one waits the same
@@ -165,7 +165,8 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
     ``executor_factory(graph, world, **kw)`` builds the executor (default
     :class:`hexnet.runtime.Executor`); tests pass a deliberately broken one.
     """
-    from hexnet.run import _crumble_allowed, make_world
+    from hexnet.environment import foothold_may_give_way
+    from hexnet.run import make_world
     from hexnet.runtime import Executor
 
     names = {g.name for g in graph.gaits} | {"free"}
@@ -214,7 +215,7 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
                 continue
             if f.kind in ("slip", "crumble"):
                 if gone or ex.state.phase[f.leg] is not Phase.SUPPORT \
-                        or not _crumble_allowed(ex, robot.neighbours(f.leg)):
+                        or not foothold_may_give_way(ex.sem, ex.state, ex.acts, f.leg):
                     if now - f.t < GUARD_WAIT_S:
                         still.append(f)
                     else:

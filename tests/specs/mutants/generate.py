@@ -44,6 +44,9 @@ M = {
  "long_stride": ("a stride of 0.40 m: the wave gait's five-leg support no longer holds the CoG margin",
                 "cog-in-support", [("    stride: 0.24 m          # at most about half the body length (0.30 m leaves no margin)\n",
                                     "    stride: 0.40 m\n")]),
+ "late_support": ("support's inhibit of a neighbour's free_leg is sent only once that neighbour is already free "
+                "(the async race: it arrives after the lifted leg has left the ground)", "adjacent-never-both-free",
+                [(L["support_inh"], L["support_inh"].replace('when: "free(i)"', 'when: "free(i) and free(j)"'))]),
  "tiny_fifo": ("one-message FIFOs: a send finds its link full", "bounded-fifo",
                 [("messages: {capacity: 4,", "messages: {capacity: 1,")]),
 }
