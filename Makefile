@@ -51,6 +51,9 @@ demo: $(STAMP)
 test: $(STAMP)
 	@$(BIN)/python -m pytest -q -p no:cacheprovider $(PYTEST_ARGS); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests" >&2; exit 1; fi; exit $$rc
+	$(BIN)/python -m pytest -q -p no:cacheprovider examples/
+	@echo "make test: a bounded fault campaign (README, Property campaigns):"
+	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 100 --seed 0 --faults all --gaits wave,tetrapod,free --out $(OUT)/fuzz
 
 bench: $(STAMP)
 	$(BIN)/python bench/lint.py
@@ -64,6 +67,9 @@ soak: $(STAMP)
 	    --hypothesis-show-statistics
 	$(BIN)/hexnet check spec/hexapod.yaml --max-delay 1 --property adjacent-never-both-free \
 	    --property free-contact-exclusive --property no-deadlock
+	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 1000 --seed 1 --faults all --gaits wave,tetrapod,free --out $(OUT)/fuzz
+	$(BIN)/hexnet fuzz tests/specs/mutants/no_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
+	$(BIN)/hexnet fuzz tests/specs/mutants/late_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
 
 clean:
 	rm -rf $(VENV) $(OUT) build src/*.egg-info

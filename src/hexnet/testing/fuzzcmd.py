@@ -67,7 +67,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return fuzz
 
 
-def _progress(stream=sys.stderr):
+def _progress(stream=None):
+    stream = stream if stream is not None else sys.stderr  # read now: tests swap sys.stderr
     if not getattr(stream, "isatty", lambda: False)():
         return None
 
