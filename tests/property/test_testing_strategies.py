@@ -151,3 +151,12 @@ def test_faults_in_a_walk_are_counted_injected_or_not():
     for kind, n in scenario.fault_counts().items():
         assert out.injected[kind] + out.skipped[kind] == n
     assert out.injected["dropout"] == 1 and not out.violated
+
+
+def test_the_testing_package_exports_what_it_documents():
+    """Every name in hexnet.testing.__all__ resolves (the conformance names from verify, lazily)."""
+    import hexnet.testing as testing
+    from verify.conformance import conformance_machine
+
+    assert all(getattr(testing, name) is not None for name in testing.__all__)
+    assert testing.conformance_machine is conformance_machine
