@@ -67,3 +67,13 @@ def test_the_campaign_finds_the_seeded_bug_and_saves_a_replayable_reproducer(cap
     assert "adjacent-never-both-free" in capsys.readouterr().out
     # The shipped spec walks the same reproducer without a violation.
     assert cli.main(["fuzz", SPEC, "--replay", str(saved)]) == 0
+
+
+@pytest.mark.xfail(strict=True, reason="known: the hexapod tips when leg 0's foothold crumbles 15 cm while leg 2 "
+                   "swings, after a tetrapod-to-wave switch (README, Property campaigns); fix, then drop this mark")
+def test_the_saved_tip_over_reproducer_walks_safely(capsys):
+    """The reproducer hexnet fuzz found on the shipped spec (seed 1, example 58 of 1000) should walk safely."""
+    saved = ROOT / "tests" / "specs" / "fuzz" / "hexapod_tips_after_deep_crumble.json"
+    rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
+    assert "tipped-over" not in capsys.readouterr().out
+    assert rc == 0
