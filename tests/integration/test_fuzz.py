@@ -77,3 +77,13 @@ def test_the_saved_tip_over_reproducer_walks_safely(capsys):
     rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
     assert "tipped-over" not in capsys.readouterr().out
     assert rc == 0
+
+
+@pytest.mark.xfail(strict=True, reason="known: a foot-sensor dropout while a leg is lowered keeps contact_leg seeking; "
+                   "the body rises and a neighbour's foot loses contact (README, Property campaigns)")
+def test_the_saved_dropout_reproducer_walks_safely(capsys):
+    """The reproducer of the campaign without crumbles (seed 0, example 279 of 1000) should walk safely."""
+    saved = ROOT / "tests" / "specs" / "fuzz" / "hexapod_dropout_free_gait.json"
+    rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
+    assert "adjacent-never-both-free" not in capsys.readouterr().out
+    assert rc == 0
