@@ -67,9 +67,10 @@ soak: $(STAMP)
 	    --hypothesis-show-statistics
 	$(BIN)/hexnet check spec/hexapod.yaml --max-delay 1 --property adjacent-never-both-free \
 	    --property free-contact-exclusive --property no-deadlock
-	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 1000 --seed 1 --faults all --gaits wave,tetrapod,free --out $(OUT)/fuzz
 	$(BIN)/hexnet fuzz tests/specs/mutants/no_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
 	$(BIN)/hexnet fuzz tests/specs/mutants/late_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
+	@echo "make soak: 1000 walks with every fault (fails today: README, Property campaigns)"
+	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 1000 --seed 1 --faults all --gaits wave,tetrapod,free --out $(OUT)/fuzz
 
 clean:
 	rm -rf $(VENV) $(OUT) build src/*.egg-info
