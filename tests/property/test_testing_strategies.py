@@ -160,3 +160,14 @@ def test_the_testing_package_exports_what_it_documents():
 
     assert all(getattr(testing, name) is not None for name in testing.__all__)
     assert testing.conformance_machine is conformance_machine
+
+
+def test_a_walk_shorter_than_a_tick_is_refused():
+    """run_scenario names the problem instead of walking nothing."""
+    import pytest
+
+    from hexnet.errors import UsageError
+
+    with pytest.raises(UsageError, match="shorter than one control period"):
+        run_scenario(GRAPH, Scenario(seconds=0.01))
+    assert run_scenario(GRAPH, Scenario(seconds=1.0)).ticks == 20

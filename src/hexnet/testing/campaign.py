@@ -193,11 +193,14 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
     injected: Counter[str] = Counter()
     skipped: Counter[str] = Counter()
     n_ticks = int(round(scenario.seconds * control_hz))
+    if n_ticks < 1:
+        raise UsageError(f"a walk of {scenario.seconds:g} s is shorter than one control period")
+    ticks = 0
     start_x = ex.sensors.body.position[0]
     tipped_at = None
     phases: list[tuple[int, ...]] = []
     window_i = 0
-    for _n in range(n_ticks):
+    for _ in range(n_ticks):
         now = ex.time + 1e-9
         while window_i + 1 < len(delays) and delays[window_i + 1].start <= now:
             window_i += 1
@@ -252,6 +255,7 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
                 injected[f.kind] += 1
         planner_calls = [(d, f) for d, f in planner_calls if d > now]
         s = ex.tick()
+        ticks += 1
         faulty.time = ex.time
         if record_phases:
             phases.append(tuple(int(p) for p in ex.state.phase))
@@ -266,7 +270,7 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
     if tipped_at is not None:
         violations.append((tipped_at, TIPPED, "the robot tipped over"))
     return Outcome(tuple(violations), {k: injected[k] for k in FAULT_KINDS}, {k: skipped[k] for k in FAULT_KINDS},
-                   round(ex.sensors.body.position[0] - start_x, 4), round(ex.time, 3), len(phases) or _n + 1,
+                   round(ex.sensors.body.position[0] - start_x, 4), round(ex.time, 3), ticks,
                    tuple(phases), ex.dt)
 
 
