@@ -59,3 +59,29 @@ def test_lint_corpus_case(case, expect, tmp_path):
     got = [{"code": d["code"], "line": d["line"], "col": d["col"]} for d in diags]
     assert (rc, got) == (expect["exit"], expect["diagnostics"]), [d["message"] for d in diags]
     assert all(d["path"] == str(path) for d in diags)
+
+
+# -- known bugs whose exact diagnostics are not settled yet: the outcome lint should have ------
+
+MINI_WHEN = 'when: "selected(i)"'
+
+
+@pytest.mark.parametrize("expr", ["not " * 5000 + "selected(i)", "1+" * 20000 + "1 > 0"], ids=["not-5000", "sum-20000"])
+@pytest.mark.xfail(strict=True, reason="a deeply nested expression is an internal error (RecursionError during ast "
+                                        "construction, exit 4) instead of E107")
+def test_deeply_nested_expression_is_e107(expr, tmp_path):
+    path = tmp_path / "spec.yaml"
+    path.write_text(generate.MINI.replace(MINI_WHEN, f'when: "{expr}"'), encoding="utf-8")
+    rc, diags, text = _lint(path, [])
+    assert "internal error" not in text
+    assert rc == 1 and "E107" in {d["code"] for d in diags}
+
+
+@pytest.mark.xfail(strict=True, reason="a 'for' template unpacking pairs into three names, '(i, j, k) in adjacency', "
+                                        "is accepted silently (exit 0): the invariant has no instance")
+def test_template_unpacking_mismatch_is_reported(tmp_path):
+    path = tmp_path / "spec.yaml"
+    path.write_text(generate.MINI.replace('for: "(i, j) in adjacency"', 'for: "(i, j, k) in adjacency"'),
+                    encoding="utf-8")
+    rc, diags, text = _lint(path, [])
+    assert rc == 1 and diags
