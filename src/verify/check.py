@@ -91,7 +91,7 @@ class Verdict:
 
 def property_names(graph: NetGraph) -> dict[str, str]:
     """Every property ``check`` knows for ``graph``: the invariants (spec's and built-in) and the built-ins."""
-    model_invs = Model(graph).inv.declared
+    model_invs = Model(graph, symmetry=False).inv.declared
     out = {i.name: (i.doc or "") for i in model_invs}
     out.update(BUILTIN_PROPERTIES)
     return out
@@ -156,6 +156,11 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
         "no world event: the network settles between world events, its deliveries in every order"))
     if liveness:
         assumptions += list(FAIRNESS)
+    start = model.initial().net
+    flying = sum(len(start.chans[e]) for e in model.relevant_edges)
+    if flying:
+        assumptions.append(f"the network never comes to rest before the robot moves: the search starts with "
+                           f"{flying} messages still in flight after 10,000 deliveries")
     coverage = {"complete": ex.complete, "stopped_by": ex.stopped_by, "frontier": ex.frontier,
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
                 "bytes_per_state": _bytes_per_state(ex), "reduced": options.reduce,
