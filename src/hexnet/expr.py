@@ -74,8 +74,25 @@ def parse_expr(text: str) -> ast.Expression:
         tree = ast.parse(text.strip("\n"), mode="eval")
     except SyntaxError as exc:
         raise ExprError(f"cannot parse: {exc.msg}", max(0, (exc.offset or 1) - 1)) from None
+    except (RecursionError, MemoryError):
+        raise ExprError(f"the expression is nested too deeply (at most {MAX_DEPTH} levels)") from None
+    if _depth(tree) > MAX_DEPTH:
+        raise ExprError(f"the expression is nested too deeply (at most {MAX_DEPTH} levels)")
     _check_nodes(tree, text)
     return tree
+
+
+MAX_DEPTH = 100
+"""Deepest expression accepted: the compiler and checker walk trees recursively."""
+
+
+def _depth(tree: ast.AST) -> int:
+    deepest, stack = 0, [(tree, 1)]
+    while stack:
+        node, d = stack.pop()
+        deepest = max(deepest, d)
+        stack.extend((child, d + 1) for child in ast.iter_child_nodes(node))
+    return deepest
 
 
 def _split_top(text: str) -> list[tuple[int, str]]:

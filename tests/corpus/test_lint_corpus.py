@@ -66,10 +66,10 @@ def test_lint_corpus_case(case, expect, tmp_path):
 MINI_WHEN = 'when: "selected(i)"'
 
 
-@pytest.mark.parametrize("expr", ["not " * 5000 + "selected(i)", "1+" * 20000 + "1 > 0"], ids=["not-5000", "sum-20000"])
-@pytest.mark.xfail(strict=True, reason="a deeply nested expression is an internal error (RecursionError during ast "
-                                        "construction, exit 4) instead of E107")
+@pytest.mark.parametrize("expr", ["not " * 5000 + "selected(i)", "1+" * 20000 + "1 > 0", "not " * 150 + "selected(i)"],
+                         ids=["not-5000", "sum-20000", "not-150"])
 def test_deeply_nested_expression_is_e107(expr, tmp_path):
+    """Found by the corpus: this was an internal error (RecursionError, exit 4)."""
     path = tmp_path / "spec.yaml"
     path.write_text(generate.MINI.replace(MINI_WHEN, f'when: "{expr}"'), encoding="utf-8")
     rc, diags, text = _lint(path, [])
