@@ -25,14 +25,16 @@ SAFETY = ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support"
 
 def run(path: str, backend: str) -> dict:
     graph = hexnet.compile(hexnet.load(path))
-    options = Options(properties=SAFETY, budget=Budget(max_memory=8 * 10**9, timeout=600))
-    t0 = time.perf_counter()
     if backend == "spin":
         return run_spin(path, graph)
-    v = check(graph, options)
+    t0 = time.perf_counter()
+    v = check(graph, Options(properties=SAFETY, budget=Budget(timeout=600)))
     wall = time.perf_counter() - t0
-    timing = {"seconds": round(wall, 3), "states_per_s": round(v.states / wall) if wall else None}
-    timing["bytes_per_state"] = v.coverage.get("bytes_per_state")
+    timing = {"seconds": round(wall, 3), "states_per_s": round(v.states / wall) if wall else None,
+              "stored_bytes_per_state": v.coverage.get("stored_bytes_per_state")}
+    if path.startswith("spec/"):  # peak memory needs tracemalloc, which slows the search: a second run
+        traced = check(graph, Options(properties=SAFETY, budget=Budget(max_memory=8 * 10**9, timeout=600)))
+        timing["peak_bytes_per_state"] = traced.coverage.get("bytes_per_state")
     return {"spec": path, "backend": backend, "verdict": v.verdict, "states": v.states,
             "transitions": v.transitions, "depth": v.depth,
             "properties": {p.name: p.holds for p in v.properties}, "timing": timing}
