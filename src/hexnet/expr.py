@@ -159,6 +159,10 @@ def eval_static(node: ast.expr | ast.Expression, env: Mapping[str, Any]) -> Any:
     return eval(code, {"__builtins__": {}}, dict(env))  # noqa: S307 - AST checked by _check_nodes
 
 
+MAX_BINDINGS = 100_000
+"""Most instances one for-template may generate (a template is per leg or per pair, not per number)."""
+
+
 def expand_for(clauses: list[ForClause], env: Mapping[str, Any]) -> list[dict[str, int]]:
     """All variable bindings the clauses generate, in order (outer clause first)."""
     results: list[dict[str, int]] = [{}]
@@ -167,6 +171,8 @@ def expand_for(clauses: list[ForClause], env: Mapping[str, Any]) -> list[dict[st
         for binding in results:
             values = eval_static(clause.iterable, {**env, **binding})
             for item in values:
+                if len(nxt) >= MAX_BINDINGS:
+                    raise ExprError(f"the template generates more than {MAX_BINDINGS:,} instances", clause.offset)
                 if len(clause.targets) == 1:
                     nxt.append({**binding, clause.targets[0]: item})
                 else:

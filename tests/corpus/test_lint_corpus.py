@@ -77,11 +77,19 @@ def test_deeply_nested_expression_is_e107(expr, tmp_path):
     assert rc == 1 and "E107" in {d["code"] for d in diags}
 
 
-@pytest.mark.xfail(strict=True, reason="a 'for' template unpacking pairs into three names, '(i, j, k) in adjacency', "
-                                        "is accepted silently (exit 0): the invariant has no instance")
 def test_template_unpacking_mismatch_is_reported(tmp_path):
+    """Found by the corpus: '(i, j, k) in adjacency' linted clean and made 'hexnet check' an internal error."""
     path = tmp_path / "spec.yaml"
     path.write_text(generate.MINI.replace('for: "(i, j) in adjacency"', 'for: "(i, j, k) in adjacency"'),
                     encoding="utf-8")
     rc, diags, text = _lint(path, [])
     assert rc == 1 and diags
+
+
+def test_a_template_of_millions_of_instances_is_refused_quickly(tmp_path):
+    """Found by the corpus: 'i in range(10**8)' reported one E201 per value and effectively hung."""
+    path = tmp_path / "spec.yaml"
+    path.write_text(generate.MINI.replace('for: "(i, j) in adjacency"', 'for: "i in range(100000000)"'),
+                    encoding="utf-8")
+    rc, diags, text = _lint(path, [])
+    assert rc == 1 and [d["code"] for d in diags] == ["E107"] and "100,000 instances" in text

@@ -599,6 +599,12 @@ class _Builder:
                              _suggest(name, list(env) + sorted(loop_vars)))
                     ok = False
             loop_vars.update(c.targets)
+        if ok:
+            try:  # what the compiler will do: every binding must unpack, and there must not be millions
+                X.expand_for(clauses, env)
+            except X.ExprError as exc:
+                self.expr_err(for_, exc)
+                return None
         return ok, loop_vars
 
     def check_terms(self, e: Expr, loop_vars: set[str], terms: dict[str, int], whose: str,
