@@ -6,7 +6,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, Phase, settings
 from hypothesis.stateful import run_state_machine_as_test
 
 import hexnet
@@ -18,7 +18,7 @@ from verify.model import Model
 
 ROOT = Path(__file__).resolve().parents[2]
 GRAPH = hexnet.compile(hexnet.load(ROOT / "spec" / "hexapod.yaml"))
-RUNS = settings(max_examples=25, stateful_step_count=30, deadline=None, database=None,
+RUNS = settings(max_examples=50, stateful_step_count=40, deadline=None, database=None,
                 suppress_health_check=list(HealthCheck))
 
 
@@ -50,7 +50,8 @@ def test_an_executor_that_skips_an_inhibit_is_caught():
     """The machine finds the broken executor, and says which register differs from the model's successor."""
     machine = conformance_machine(GRAPH, executor_factory=SkipsSupportInhibit)
     with pytest.raises(ConformanceError) as info:
-        run_state_machine_as_test(machine, settings=settings(RUNS, max_examples=60))
+        # Generation only: the first failing run is the evidence; shrinking a stateful run costs a minute.
+        run_state_machine_as_test(machine, settings=settings(RUNS, max_examples=60, phases=[Phase.generate]))
     text = str(info.value)
     assert "differs from the model's successor" in text
     assert "register of support -> free_leg[" in text and "the model has True" in text
