@@ -25,9 +25,9 @@ import pytest
 from hypothesis import HealthCheck, assume, event, given, settings
 
 import hexnet
-from hexnet.semantics import EventKind, Percept
 from hexnet.testing.strategies import spec_documents, to_yaml
 from verify.check import Options, check
+from verify.counterexample import replay
 from verify.model import Environment, Model
 from verify.promela import COVERED_BUILTINS
 from verify.search import Budget, explore
@@ -78,20 +78,9 @@ def assert_agree(graph, props: tuple[str, ...], **options_) -> tuple:
 
 def assert_replays(model: Model, prop) -> None:
     """SPIN's trail, rebuilt as native events, is possible step by step and ends violating ``prop``."""
-    cex = prop.counterexample
-    assert cex is not None, prop.name
-    s = model.initial()
-    overflow: list[int] = []
-    for step in cex.steps:
-        assert step.event in model.events(s), step.text
-        s, overflow = model.step(s, step.event)
-    if prop.name == "no-deadlock":  # the native definition: nothing but a bump or a slip can happen
-        assert all(ev.kind is EventKind.PERCEPT and ev.percept in (Percept.BUMP, Percept.SLIP)
-                   for ev in model.events(s))
-    elif prop.name == "bounded-fifo":
-        assert overflow
-    else:
-        assert prop.name in {v.name for v in model.inv.violations(s.net)}
+    assert prop.counterexample is not None, prop.name
+    _, violated = replay(model, prop.counterexample.to_json())  # raises if an event is not possible
+    assert prop.name in violated
 
 
 @pytest.mark.parametrize("path", ["spec/hexapod.yaml", "spec/dante2.yaml"])

@@ -11,8 +11,9 @@ import pytest
 
 import hexnet
 from hexnet.errors import UsageError
-from hexnet.semantics import EventKind, Mode, Percept
+from hexnet.semantics import Mode
 from verify.check import Options
+from verify.counterexample import replay
 from verify.model import Model
 from verify.search import explore
 from verify.promela import export_promela, translate
@@ -64,22 +65,10 @@ def test_properties_select_the_assertions():
 
 
 def assert_replays(model: Model, prop) -> None:
-    """SPIN's trail, rebuilt as native events, is possible step by step and ends violating ``prop``
-    (the same check as tests/integration/test_spin_agreement.py)."""
-    cex = prop.counterexample
-    assert cex is not None
-    s = model.initial()
-    overflow: list[int] = []
-    for step in cex.steps:
-        assert step.event in model.events(s), step.text
-        s, overflow = model.step(s, step.event)
-    if prop.name == "no-deadlock":  # the native definition: nothing but a bump or a slip can happen
-        assert all(ev.kind is EventKind.PERCEPT and ev.percept in (Percept.BUMP, Percept.SLIP)
-                   for ev in model.events(s))
-    elif prop.name == "bounded-fifo":
-        assert overflow
-    else:
-        assert prop.name in {v.name for v in model.inv.violations(s.net)}
+    """SPIN's trail, rebuilt as native events, is possible step by step and ends violating ``prop``."""
+    assert prop.counterexample is not None, prop.name
+    _, violated = replay(model, prop.counterexample.to_json())  # raises if an event is not possible
+    assert prop.name in violated
 
 
 @needs_spin
