@@ -23,6 +23,13 @@ def format_verdict(v: Verdict, path: str) -> str:
         lines.append(f"  stability: the adjacency rule alone keeps the margin for strides up to "
                      f"{st['largest_stable_stride_m']:.3f} m (this spec: {st['stride_m']:.3f} m)")
     cov = v.coverage
+    sym = cov.get("symmetry")
+    if sym and sym.get("used"):
+        perms = ", ".join(str(a) for a in sym["automorphisms"])
+        lines.append(f"  symmetry: one state stored per orbit of {len(sym['automorphisms']) + 1} verified "
+                     f"leg permutations (identity and {perms})")
+    elif cov.get("reduced") is False:
+        lines.append("  reductions: none (--no-reduce)")
     if not cov.get("complete", True):
         lines.append(f"  inconclusive: stopped by {cov['stopped_by']} after {v.states} states, depth {v.depth}, "
                      f"{cov['frontier']} states left unexplored; properties marked 'not decided' were not "
