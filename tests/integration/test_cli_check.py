@@ -83,3 +83,27 @@ def test_export_promela_is_deterministic(capsys, tmp_path):
     assert run(capsys, "export", "promela", "spec/hexapod.yaml", "-o", a)[0] == 0
     assert run(capsys, "export", "promela", "spec/hexapod.yaml", "-o", b)[0] == 0
     assert a.read_bytes() == b.read_bytes() and b"init" in a.read_bytes()
+
+
+def test_a_search_process_that_dies_leaves_the_cli_standing(capsys, monkeypatch):
+    """The search runs in a child process: killed (as the out-of-memory killer would), it is exit 3."""
+    import os
+    import signal
+
+    import verify.check
+
+    monkeypatch.setattr(verify.check, "check", lambda graph, options: os.kill(os.getpid(), signal.SIGKILL))
+    rc, out, err = run(capsys, "check", "spec/hexapod.yaml", "--property", "no-deadlock")
+    assert rc == 3 and out == ""
+    assert "killed by signal 9 (most likely out of memory)" in err and "--max-memory" in err
+
+
+def test_errors_raised_in_the_search_process_reach_the_user(capsys, monkeypatch):
+    import verify.check
+    from hexnet.errors import UsageError
+
+    def refuse(graph, options):
+        raise UsageError("no such thing")
+    monkeypatch.setattr(verify.check, "check", refuse)
+    rc, _, err = run(capsys, "check", "spec/hexapod.yaml")
+    assert rc == 2 and "hexnet check: no such thing" in err
