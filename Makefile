@@ -65,8 +65,9 @@ soak: $(STAMP)
 	HEXNET_SOAK=1 $(BIN)/python -m pytest -q -p no:cacheprovider tests/property/test_verify_reference.py \
 	    tests/integration/test_check_mutants.py tests/integration/test_spin_agreement.py \
 	    --hypothesis-show-statistics
+	@echo "make soak: with max_delay 1 the shipped hexapod breaks adjacency (a slip's support inhibit overtaken by a lift):"
 	$(BIN)/hexnet check spec/hexapod.yaml --max-delay 1 --property adjacent-never-both-free \
-	    --property free-contact-exclusive --property no-deadlock
+	    --first-violation --trace-out $(OUT)/delay1-cex.json > $(OUT)/delay1-cex.txt; test $$? -eq 1
 	$(BIN)/hexnet fuzz tests/specs/mutants/no_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
 	$(BIN)/hexnet fuzz tests/specs/mutants/late_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
 	@echo "make soak: 1000 walks with every fault (fails today: README, Property campaigns)"

@@ -233,6 +233,9 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--environment", default="bump,slip", metavar="LIST",
                        help="environment events to explore: any of bump, slip (slip and crumble), "
                             "'none', and 'unguarded' to allow slips beside lifted legs (default: bump,slip)")
+    check.add_argument("--first-violation", action="store_true",
+                       help="stop at the first violation found (still a shortest one); other properties "
+                            "are then not decided")
     check.add_argument("--no-reduce", action="store_true",
                        help="explore without slicing, merged slip/crumble, the late gait choice and symmetry "
                             "(to compare: the verdicts must be the same)")
@@ -545,7 +548,8 @@ def _check_options(args):
     if args.timeout is not None and args.timeout <= 0:
         raise _UsageExit("--timeout must be positive")
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
-    return Options(Mode(args.mode), tuple(args.property), budget, env, delay, reduce=not args.no_reduce)
+    return Options(Mode(args.mode), tuple(args.property), budget, env, delay,
+                   first_violation=args.first_violation, reduce=not args.no_reduce)
 
 
 def _environment(words: set[str]):

@@ -111,6 +111,7 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
         while frontier:
             if budget.max_depth is not None and depth >= budget.max_depth:
                 out.complete, out.stopped_by = False, "depth"
+                out.frontier = len(frontier)  # the states at the depth limit, not expanded
                 break
             nxt: list[tuple[int, bytes]] = []
             for pos, (i, raw) in enumerate(frontier):
