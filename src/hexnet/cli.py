@@ -564,54 +564,6 @@ class _UsageExit(Exception):
     pass
 
 
-class _ChildDied(Exception):
-    pass
-
-
-def _in_child(fn, *args):
-    """``fn(*args)`` in a forked process, so a search that exhausts memory cannot take the CLI down.
-
-    Returns its result or raises its exception; :class:`_ChildDied` if the process was killed
-    (the kernel's out-of-memory killer, say). Inline where forking is not the platform's default.
-    """
-    import multiprocessing
-    import pickle
-
-    if not sys.platform.startswith("linux"):
-        return fn(*args)
-    ctx = multiprocessing.get_context("fork")
-    reader, writer = ctx.Pipe(duplex=False)
-
-    def run() -> None:
-        try:
-            outcome = (True, fn(*args))
-        except BaseException as exc:  # noqa: BLE001 - handed to the parent, which raises it
-            outcome = (False, exc)
-        try:
-            writer.send_bytes(pickle.dumps(outcome))
-        except MemoryError:
-            os._exit(1)
-
-    child = ctx.Process(target=run, daemon=False)
-    child.start()
-    writer.close()
-    try:
-        data = reader.recv_bytes()
-    except EOFError:
-        data = None
-    child.join()
-    if data is None:
-        how = f"was killed by signal {-child.exitcode}" if child.exitcode and child.exitcode < 0 else \
-            f"ended with status {child.exitcode} before reporting"
-        if child.exitcode == -9:
-            how += " (most likely out of memory)"
-        raise _ChildDied(how)
-    ok, value = pickle.loads(data)
-    if ok:
-        return value
-    raise value
-
-
 def cmd_check(args) -> int:
     import json
 
@@ -619,6 +571,7 @@ def cmd_check(args) -> int:
     if graph is None:
         return EXIT_INPUT
     from hexnet.errors import UsageError
+    from hexnet.processes import ChildDied, start_in_child
     from verify.check import check, property_names
     from verify.report import format_verdict
 
@@ -631,13 +584,13 @@ def cmd_check(args) -> int:
         if args.backend == "spin":
             from verify.spin import check_spin
 
-            verdict = _in_child(check_spin, graph, options)
+            verdict = start_in_child(check_spin, graph, options)()
         else:
-            verdict = _in_child(check, graph, options)
+            verdict = start_in_child(check, graph, options)()
     except (_UsageExit, UsageError) as exc:
         print(f"hexnet check: {exc}", file=sys.stderr)
         return EXIT_INPUT
-    except _ChildDied as exc:
+    except ChildDied as exc:
         print(f"hexnet check: the search process {exc}; nothing was decided. Give it a budget "
               "(--max-memory, --max-states, --timeout) to get a partial report instead", file=sys.stderr)
         return EXIT_INCONCLUSIVE

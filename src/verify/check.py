@@ -4,17 +4,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import multiprocessing
-import os
-import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
+from typing import Sequence
 
 from hexnet.errors import UsageError
 from hexnet.geometry import envelope_margin
 from hexnet.graph import NetGraph
+from hexnet.processes import alongside
 from hexnet.semantics import Event, EventKind, Mode, Percept
 from hexnet.spec.model import LinkKind
 from hexnet.vocabulary import FREE_GAIT, Phase
@@ -124,7 +121,7 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
         raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
     t0 = time.perf_counter()
     # The gait-switching search is independent of the main one: on a second core it runs alongside.
-    switching = _alongside(_gait_switching, graph, options) if "gait-switching" in wanted else None
+    switching = alongside(_gait_switching, graph, options) if "gait-switching" in wanted else None
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
                   reduce=options.reduce)
     liveness = "every-leg-recovers" in wanted
@@ -168,25 +165,6 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
                 "symmetry": _symmetry_report(model, liveness)}
     return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
                    "native", assumptions, stability(model, ex), coverage, time.perf_counter() - t0, extra)
-
-
-def _alongside(fn: Callable, *args) -> Callable[[], object]:
-    """Start ``fn(*args)`` in a forked process when a second core is free; returns a call that awaits it.
-
-    Inline where forking is not the platform's safe default (macOS, Windows) or there is one core.
-    """
-    if not (sys.platform.startswith("linux") and len(os.sched_getaffinity(0)) > 1):
-        result = fn(*args)
-        return lambda: result
-    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork"))
-    future = pool.submit(fn, *args)
-
-    def wait():
-        try:
-            return future.result()
-        finally:
-            pool.shutdown()
-    return wait
 
 
 def overall(results: Sequence[PropertyResult]) -> str:

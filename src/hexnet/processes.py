@@ -1,0 +1,73 @@
+"""Run a call in a forked child process: beside other work, or so its failure cannot take the caller down."""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import pickle
+import sys
+from typing import Callable
+
+__all__ = ["ChildDied", "can_fork", "start_in_child", "alongside"]
+
+
+class ChildDied(Exception):
+    """The child process ended without reporting: killed (the out-of-memory killer, say) or exited."""
+
+
+def can_fork() -> bool:
+    """Forking is the platform's safe default (Linux; not macOS or Windows)."""
+    return sys.platform.startswith("linux")
+
+
+def alongside(fn: Callable, *args) -> Callable[[], object]:
+    """:func:`start_in_child` when a second core is free to run it beside the caller, else inline."""
+    if can_fork() and len(os.sched_getaffinity(0)) > 1:
+        return start_in_child(fn, *args)
+    result = fn(*args)
+    return lambda: result
+
+
+def start_in_child(fn: Callable, *args) -> Callable[[], object]:
+    """Start ``fn(*args)`` in a forked (non-daemonic, so it may fork again) process.
+
+    Returns a call that waits for it and returns its result, raises its exception, or raises
+    :class:`ChildDied`. Inline (run now, the call returns the result) where forking is not safe.
+    """
+    if not can_fork():
+        result = fn(*args)
+        return lambda: result
+    ctx = multiprocessing.get_context("fork")
+    reader, writer = ctx.Pipe(duplex=False)
+
+    def run() -> None:
+        try:
+            outcome = (True, fn(*args))
+        except BaseException as exc:  # noqa: BLE001 - handed to the parent, which raises it
+            outcome = (False, exc)
+        try:
+            writer.send_bytes(pickle.dumps(outcome))
+        except MemoryError:
+            os._exit(1)
+
+    child = ctx.Process(target=run, daemon=False)
+    child.start()
+    writer.close()
+
+    def wait():
+        try:
+            data = reader.recv_bytes()
+        except EOFError:
+            data = None
+        child.join()
+        if data is None:
+            code = child.exitcode
+            how = f"was killed by signal {-code}" if code and code < 0 else f"ended with status {code} before reporting"
+            if code == -9:
+                how += " (most likely out of memory)"
+            raise ChildDied(how)
+        ok, value = pickle.loads(data)
+        if ok:
+            return value
+        raise value
+    return wait
