@@ -177,6 +177,24 @@ def test_e104_suggests_the_closest_name(tmp_path):
 
 # -- the gait and geometry checks --------------------------------------------------------------
 
+LEG = "    leg: {coxa: 0.06 m, femur: 0.22 m, tibia: 0.28 m}"
+
+
+def test_leg_max_torque_is_a_torque(tmp_path):
+    """geometry.leg.max_torque: N*m (converted), a bare number is N m; a length or a bad unit is E111
+    and a non-positive one E110, each at the value's line and column."""
+    ok = lint_text(tmp_path, patch((LEG, LEG[:-1] + ", max_torque: 60 N*m}")))
+    assert ok.loaded and ok.diagnostics == ()
+    col = len(LEG[:-1] + ", max_torque: ") + 1
+    for value, code in (("60 m", "E111"), ("60 Nm", "E111"), ("0 N*m", "E110"), ("-3", "E110")):
+        [d] = lint_text(tmp_path, patch((LEG, LEG[:-1] + f", max_torque: {value}}}"))).diagnostics
+        assert (d.code, d.line, d.col) == (code, 13, col), d.format()
+        assert "geometry.leg.max_torque" in d.message
+    spec = hexnet.loads(patch((LEG, LEG[:-1] + ", max_torque: 60}")))
+    assert spec.robot.geometry.leg.max_torque == 60.0
+    assert hexnet.loads(spec.dump()).robot.geometry.leg.max_torque == 60.0  # hexnet fmt keeps it
+    assert hexnet.load(SHIPPED[0]).robot.geometry.leg.max_torque is None  # the shipped spec gives none
+
 def test_e302_huge_stride(tmp_path):
     """A stride of 1 m on a 0.6 m body leaves the CoG outside the tripod: E302 at both groups."""
     result = lint_text(tmp_path, CASES["E302"][0])

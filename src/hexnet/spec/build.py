@@ -26,6 +26,7 @@ _REQUIRED_TOP = ("robot", "behaviors")
 _ROBOT_KEYS = ("legs", "adjacency", "sets", "geometry", "doc")
 _GEOM_KEYS = ("kind", "dof", "body_length", "body_width", "tread", "stride", "step_height", "mass", "cog",
               "min_margin", "hips", "leg", "leg_stroke", "doc")
+_LEG_KEYS = ("coxa", "femur", "tibia", "max_torque")
 _BEHAVIOR_KEYS = ("kind", "per", "exhibited_by", "params", "doc")
 _PARAM_KEYS = ("default", "unit", "range", "choices", "doc")
 _LINK_KEYS = ("from", "to", "kind", "for", "when", "doc")
@@ -310,11 +311,13 @@ class _Builder:
             if lm is None and "leg" not in m.items:
                 self.err(m.span, "E102", "an articulated robot's geometry needs 'leg' (coxa, femur, tibia lengths)")
             if lm is not None:
-                self.keys(lm, ("coxa", "femur", "tibia"), "geometry.leg", ("coxa", "femur", "tibia"))
+                self.keys(lm, _LEG_KEYS, "geometry.leg", ("coxa", "femur", "tibia"))
                 parts = [self.number(lm.items.get(k), f"geometry.leg.{k}", "m", positive=True, allow_zero=False)
                          for k in ("coxa", "femur", "tibia")]
+                torque = self.number(lm.items.get("max_torque"), "geometry.leg.max_torque", "N*m", positive=True,
+                                     allow_zero=False)
                 if all(p is not None for p in parts):
-                    leg = LegGeometry(*parts)  # type: ignore[arg-type]
+                    leg = LegGeometry(*parts, max_torque=torque)  # type: ignore[arg-type]
                     reach = leg.coxa + leg.femur + leg.tibia
                     lateral = tread / 2 - width / 2
                     if g["stride"] and math.hypot(lateral, g["stride"] / 2) > reach:

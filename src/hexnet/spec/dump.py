@@ -59,7 +59,8 @@ def dump(spec: Spec) -> str:
     out.append(f"    cog: {_flow(g.cog)}")
     out.append(f"    hips: {_flow(g.hips)}")
     if g.kind is GeometryKind.ARTICULATED and g.leg is not None:
-        out.append(f"    leg: {{coxa: {_s(g.leg.coxa)}, femur: {_s(g.leg.femur)}, tibia: {_s(g.leg.tibia)}}}")
+        torque = "" if g.leg.max_torque is None else f", max_torque: {_s(g.leg.max_torque)}"
+        out.append(f"    leg: {{coxa: {_s(g.leg.coxa)}, femur: {_s(g.leg.femur)}, tibia: {_s(g.leg.tibia)}{torque}}}")
     if g.leg_stroke is not None:
         out.append(f"    leg_stroke: {_s(g.leg_stroke)}")
     delay = "" if spec.messages.max_delay is None else f", max_delay: {spec.messages.max_delay}"

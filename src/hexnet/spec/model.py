@@ -115,6 +115,9 @@ class LegGeometry:
     coxa: float
     femur: float
     tibia: float
+    max_torque: float | None = None
+    """N m: the torque limit of each leg joint (``geometry.leg.max_torque``), or None when the spec
+    gives none (a world then derives one, see :mod:`sim2d.world`)."""
 
 
 @dataclass(frozen=True, slots=True)
