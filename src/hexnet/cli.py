@@ -594,6 +594,11 @@ def cmd_check(args) -> int:
         print(f"hexnet check: the search process {exc}; nothing was decided. Give it a budget "
               "(--max-memory, --max-states, --timeout) to get a partial report instead", file=sys.stderr)
         return EXIT_INCONCLUSIVE
+    except MemoryError:  # raised in the child outside the search itself (which reports it), handed over
+        print("hexnet check: the search process ran out of memory before it could report; nothing was "
+              "decided. Give it a budget (--max-memory, --max-states, --timeout) to get a partial report "
+              "instead", file=sys.stderr)
+        return EXIT_INCONCLUSIVE
     if args.format == "json":
         sys.stdout.write(json.dumps(verdict.to_json(), indent=2, sort_keys=True) + "\n")
     else:

@@ -289,15 +289,22 @@ def stability(model: Model, ex: Exploration) -> dict:
 
 
 def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
-    """Every support set the adjacency rule alone allows: the free legs pairwise non-adjacent."""
+    """Every support set the adjacency rule alone allows: the free legs pairwise non-adjacent.
+
+    The free sets are the independent sets of the adjacency graph, built leg by leg: as many
+    as there are (n + 1 for n mutually adjacent legs), not one try per subset of 2**n.
+    """
     legs = model.sem.legs
-    adj = [set(model.sem._adjacent[i]) for i in range(legs)]
+    adj = [frozenset(model.sem._adjacent[i]) for i in range(legs)]
     out = []
-    for mask in range(1 << legs):
-        free = [i for i in range(legs) if mask >> i & 1]
-        if any(j in adj[i] for i in free for j in free):
-            continue
-        out.append(tuple(i for i in range(legs) if not mask >> i & 1))
+
+    def extend(start: int, free: frozenset[int]) -> None:
+        out.append(tuple(i for i in range(legs) if i not in free))
+        for i in range(start, legs):
+            if not adj[i] & free:
+                extend(i + 1, free | {i})
+
+    extend(0, frozenset())
     return out
 
 

@@ -104,26 +104,31 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
     frontier: list[tuple[int, bytes]] = [(0, raw0)]  # encoded: a frontier state costs its encoding only
     _observe(model, out, 0, s0, 0)
     depth = 0
-    check_every = 256
+    # Time and memory are looked at every few transitions, not every few expanded states: a state
+    # of a wide network (40 legs: 40 successors, each new) can cost milliseconds and kilobytes.
+    check_every = 16
     cap = budget.max_states
     counter = 0
+    pos = 0
+    nxt: list[tuple[int, bytes]] = []  # where a stop (budget or MemoryError) finds the level being expanded
     try:
         while frontier:
             if budget.max_depth is not None and depth >= budget.max_depth:
                 out.complete, out.stopped_by = False, "depth"
                 out.frontier = len(frontier)  # the states at the depth limit, not expanded
                 break
-            nxt: list[tuple[int, bytes]] = []
+            nxt, pos = [], 0
             for pos, (i, raw) in enumerate(frontier):
                 s = model.decode(raw)
-                counter += 1
-                if counter % check_every == 0:
+                events = model.events(s)
+                counter += 1 + len(events)  # the expansion and its transitions
+                if counter >= check_every:
+                    counter = 0
                     reason = _over_budget(budget, out, t0, len(seen))
                     if reason:
                         out.complete, out.stopped_by = False, reason
                         out.frontier = len(frontier) - pos + len(nxt)
                         raise _Stop
-                events = model.events(s)
                 if keep_graph:
                     out.enabled_classes.append(frozenset(event_class(ev) for ev in events))  # type: ignore[union-attr]
                 if "no-deadlock" not in out.findings and not any(not _environmental(ev) for ev in events):
@@ -174,6 +179,7 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
         pass
     except MemoryError:
         out.complete, out.stopped_by = False, "memory"
+        out.frontier = len(frontier) - pos + len(nxt)  # as for a budget: the states left unexpanded
     out.states = len(seen)
     out.index = index
     if seen:  # what the visited states cost: the table, one digest each, and the parent/event arrays
