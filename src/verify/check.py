@@ -73,6 +73,7 @@ class Verdict:
     coverage: dict
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
+    search_seconds: float | None = None  # the main search alone (what --timeout bounds)
 
     @property
     def exit_code(self) -> int:
@@ -83,7 +84,8 @@ class Verdict:
                 "states": self.states, "transitions": self.transitions, "depth": self.depth, "mode": self.mode,
                 "max_delay": self.max_delay, "backend": self.backend, "assumptions": self.assumptions,
                 "stability": self.stability, "coverage": self.coverage, **self.extra,
-                "timing": {"seconds": round(self.seconds, 3)}}
+                "timing": {"seconds": round(self.seconds, 3),
+                           **({} if self.search_seconds is None else {"search_s": round(self.search_seconds, 3)})}}
 
 
 def property_names(graph: NetGraph) -> dict[str, str]:
@@ -164,7 +166,7 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
                 "stored_bytes_per_state": round(ex.stored_bytes / ex.states) if ex.states else None,
                 "symmetry": _symmetry_report(model, liveness)}
     return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
-                   "native", assumptions, stability(model, ex), coverage, time.perf_counter() - t0, extra)
+                   "native", assumptions, stability(model, ex), coverage, time.perf_counter() - t0, extra, ex.seconds)
 
 
 def overall(results: Sequence[PropertyResult]) -> str:

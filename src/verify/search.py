@@ -104,8 +104,8 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
     frontier: list[tuple[int, bytes]] = [(0, raw0)]  # encoded: a frontier state costs its encoding only
     _observe(model, out, 0, s0, 0)
     depth = 0
-    # Time and memory are looked at every few transitions, not every few expanded states: a state
-    # of a wide network (40 legs: 40 successors, each new) can cost milliseconds and kilobytes.
+    # Time and memory are looked at every 16 expansions or transitions, not every 256 expansions: a
+    # state of a wide network (40 legs: 40 successors, each new) can cost milliseconds and kilobytes.
     check_every = 16
     cap = budget.max_states
     counter = 0
@@ -120,15 +120,11 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
             nxt, pos = [], 0
             for pos, (i, raw) in enumerate(frontier):
                 s = model.decode(raw)
-                events = model.events(s)
-                counter += 1 + len(events)  # the expansion and its transitions
+                counter += 1
                 if counter >= check_every:
                     counter = 0
-                    reason = _over_budget(budget, out, t0, len(seen))
-                    if reason:
-                        out.complete, out.stopped_by = False, reason
-                        out.frontier = len(frontier) - pos + len(nxt)
-                        raise _Stop
+                    _stop_if_over(budget, out, t0, len(seen), len(frontier) - pos + len(nxt))
+                events = model.events(s)
                 if keep_graph:
                     out.enabled_classes.append(frozenset(event_class(ev) for ev in events))  # type: ignore[union-attr]
                 if "no-deadlock" not in out.findings and not any(not _environmental(ev) for ev in events):
@@ -136,6 +132,10 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
                         "no-deadlock", "some step of the network or the robot is always possible", i, depth,
                         "nothing can happen but a bump or a slip: the network and the robot are stuck")
                 for n, ev in enumerate(events):
+                    counter += 1
+                    if counter >= check_every:
+                        counter = 0
+                        _stop_if_over(budget, out, t0, len(seen), len(frontier) - pos + len(nxt))
                     t, overflow = model.step(s, ev)
                     out.transitions += 1
                     if overflow and "bounded-fifo" not in out.findings:
@@ -203,6 +203,15 @@ def _environmental(ev: Event) -> bool:
 
 class _Stop(Exception):
     pass
+
+
+def _stop_if_over(budget: Budget, out: Exploration, t0: float, states: int, frontier: int) -> None:
+    """Raise :class:`_Stop` with the partial coverage recorded if a budget is spent (``frontier``: the
+    states not yet fully expanded, the one being expanded included, and those found at the next depth)."""
+    reason = _over_budget(budget, out, t0, states)
+    if reason:
+        out.complete, out.stopped_by, out.frontier = False, reason, frontier
+        raise _Stop
 
 
 def _over_budget(budget: Budget, out: Exploration, t0: float, states: int) -> str | None:
