@@ -203,3 +203,39 @@ def test_a_child_killed_mid_search_is_exit_3_with_a_message(family, capsys):
     thread.join()
     assert rc == 3 and data is None
     assert "killed by signal 9 (most likely out of memory)" in err and "nothing was decided" in err
+
+
+def _figures() -> None:
+    """The README's figures: ``python tests/integration/test_check_limits_family.py``."""
+    import contextlib
+    import io
+    import tempfile
+
+    def run(path: str, *budget: str) -> tuple[dict, float]:
+        out = io.StringIO()
+        t0 = time.perf_counter()
+        with contextlib.redirect_stdout(out):
+            cli.main(["check", path, *ENV, *HOLDS, "--format", "json", *budget])
+        return json.loads(out.getvalue()), time.perf_counter() - t0
+
+    print("n   max-states 500   max-depth 2 (states, frontier)   max-memory 1MiB (peak, states)   "
+          "timeout (search_s, CLI wall, wall at depth 1)")
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in SIZES:
+            path = os.path.join(tmp, f"doubling-{n}.yaml")
+            with open(path, "w", encoding="utf-8") as fh:
+                fh.write(to_yaml(doubling(n)))
+            states = run(path, "--max-states", "500")[0]["states"]
+            depth = run(path, "--max-depth", "2")[0]
+            mem = run(path, "--max-memory", "1MiB")[0]
+            peak = mem["coverage"]["bytes_per_state"] * mem["states"] / MIB
+            budget = 0.1 if n == 10 else 0.5
+            startup = run(path, "--max-depth", "1")[1]
+            timed, wall = run(path, "--timeout", str(budget))
+            print(f"{n:<3} {states:<16} {depth['states']:>5}, {depth['coverage']['frontier']:<26} "
+                  f"{peak:.3f} MiB, {mem['states']:<19} {budget} s: {timed['timing']['search_s']:.3f} s, "
+                  f"{wall:.3f} s, {startup:.3f} s", flush=True)
+
+
+if __name__ == "__main__":
+    _figures()
