@@ -23,9 +23,10 @@ import shutil
 
 import pytest
 from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
 
 import hexnet
-from hexnet.testing.strategies import spec_documents, to_yaml
+from hexnet.testing.strategies import small_spec_documents, to_yaml
 from verify.check import Options, check
 from verify.counterexample import replay
 from verify.model import Environment, Model
@@ -112,13 +113,15 @@ LIMIT = 5_000  # states: larger random networks are drawn again
 
 
 @pytest.mark.parametrize("config", sorted(CONFIGS))
-@settings(max_examples=(200 if SOAK else 30) // len(CONFIGS) + 1, deadline=None,
+@settings(max_examples=(300 if SOAK else 20) // len(CONFIGS) + 1, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-@given(doc=spec_documents(min_legs=2, max_legs=3))
-def test_backends_agree_on_random_small_networks(config, doc):
-    """Random networks of 2-3 legs: delivery bounded (max_delay 0) or not, four environments, sliced or not;
-    6 configurations x 6 networks (x 34 under HEXNET_SOAK), each compared complete."""
+@given(data=st.data())
+def test_backends_agree_on_random_small_networks(config, data):
+    """Random networks of 2 to 8 legs, bounded past 3 (``small_spec_documents``; every pair of legs adjacent
+    where footholds give way): delivery bounded (max_delay 0) or not, four environments, sliced or not;
+    6 configurations x 4 networks (x 51 under HEXNET_SOAK), each compared complete."""
     delay, environment, reduce = CONFIGS[config]
+    doc = data.draw(small_spec_documents(2, 8, slips=environment.slips), label="spec")
     graph = hexnet.compile(hexnet.loads(to_yaml(doc), "<random>"))
     names = {i.name for i in Model(graph).inv.declared}
     props = tuple(p for p in SAFETY if p in names or p in COVERED_BUILTINS)
@@ -127,6 +130,7 @@ def test_backends_agree_on_random_small_networks(config, doc):
     assume(small.coverage["complete"])  # hypothesis draws another: 30 networks are compared, each complete
     native, spin = assert_agree(graph, props, max_delay=delay, environment=environment, reduce=reduce)
     event(config)
+    event(f"{graph.legs} legs")
     event(f"verdict {native.verdict}, {'<100' if native.states < 100 else '<1000' if native.states < 1000 else '>=1000'} "
           "states")
     for p in native.properties:

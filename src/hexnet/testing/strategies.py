@@ -18,33 +18,50 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-__all__ = ["adjacencies", "spec_documents", "spec_texts", "specs", "to_yaml", "mutations", "MUTATIONS",
-           "network_mutations", "NETWORK_MUTATIONS", "terrains", "delay_schedules", "fault_plans",
-           "gait_schedules", "scenarios"]
+__all__ = ["adjacencies", "ADJACENCY_KINDS", "spec_documents", "small_spec_documents", "SMALL_BOUNDS", "spec_texts",
+           "specs", "to_yaml", "mutations", "MUTATIONS", "network_mutations", "NETWORK_MUTATIONS", "terrains",
+           "delay_schedules", "fault_plans", "gait_schedules", "scenarios"]
+
+
+ADJACENCY_KINDS = ("ladder", "random", "complete", "none")
+"""The adjacencies :func:`adjacencies` can be asked for."""
 
 
 @st.composite
-def adjacencies(draw, legs: int) -> list[list[int]]:
-    """An adjacency over ``legs`` legs: the ladder of DESIGN section 2 (sides and across) or a random subset of pairs."""
+def adjacencies(draw, legs: int, kind: str | None = None) -> list[list[int]]:
+    """An adjacency over ``legs`` legs: the ladder of DESIGN section 2 (sides and across) or a random subset of pairs.
+
+    ``kind`` (one of :data:`ADJACENCY_KINDS`) fixes which: ``complete`` makes every pair adjacent (one
+    leg off the ground at a time, and a foothold gives way only under the leg selected to lift),
+    ``none`` declares no pair. Default: the ladder or a random subset, drawn.
+    """
+    if kind is not None and kind not in ADJACENCY_KINDS:
+        raise ValueError(f"adjacency kind {kind!r}: use one of {', '.join(ADJACENCY_KINDS)}")
     half = legs // 2
     ladder = [[k, k + 1] for k in range(half - 1)] + [[half + k, half + k + 1] for k in range(half - 1)]
     ladder += [[k, half + k] for k in range(half)]
     if legs % 2:
         ladder.append([legs - 2, legs - 1])
-    if draw(st.booleans()):
-        return ladder
     pairs = [[a, b] for a in range(legs) for b in range(a + 1, legs)]
+    if kind == "complete":
+        return pairs
+    if kind == "none":
+        return []
+    if kind == "ladder" or (kind is None and draw(st.booleans())):
+        return ladder
     chosen = draw(st.lists(st.sampled_from(pairs), unique_by=tuple, max_size=len(pairs)))
     return sorted(chosen)
 
 
-def _independent_groups(legs: int, adjacency: list[list[int]], order: list[int]) -> list[list[int]]:
-    """Greedy groups of non-adjacent legs covering every leg once, in the given order."""
+def _independent_groups(legs: int, adjacency: list[list[int]], order: list[int],
+                        max_group: int | None = None) -> list[list[int]]:
+    """Greedy groups of non-adjacent legs (at most ``max_group`` each) covering every leg once, in the given order."""
     adjacent = {frozenset(p) for p in adjacency}
     groups: list[list[int]] = []
     for leg in order:
         for g in groups:
-            if all(frozenset((leg, other)) not in adjacent for other in g):
+            room = max_group is None or len(g) < max_group
+            if room and all(frozenset((leg, other)) not in adjacent for other in g):
                 g.append(leg)
                 break
         else:
@@ -56,10 +73,25 @@ _OPTIONAL = ("step_leg", "roll", "pitch", "clearance", "move_legs")
 
 
 @st.composite
-def spec_documents(draw, min_legs: int = 2, max_legs: int = 8) -> dict[str, Any]:
-    """A valid spec as a plain document (dicts and lists), ready for :func:`to_yaml`."""
+def spec_documents(draw, min_legs: int = 2, max_legs: int = 8, *, adjacency: str | None = None,
+                   support: bool | None = None, optional: tuple[str, ...] | None = None,
+                   max_optional: int | None = None, max_extra_links: int = 3, max_group: int | None = None,
+                   start_gaits: tuple[str, ...] | None = None) -> dict[str, Any]:
+    """A valid spec as a plain document (dicts and lists), ready for :func:`to_yaml`.
+
+    The keywords bound a network's size (its reachable state space) whatever its leg count:
+    ``adjacency`` a kind of :func:`adjacencies`; ``support`` with or without the support behavior
+    (default drawn; with it, two links per adjacent pair); ``optional`` the optional behaviors that
+    may be drawn (default all of step_leg, roll, pitch, clearance, move_legs; step_leg adds two
+    links per leg), ``max_optional`` at most this many of them; ``max_extra_links`` links between
+    single-instance behaviors; ``max_group`` legs per group of the ``grouped`` gait (non-adjacent
+    legs lifted together, declared where there is an adjacency: each leg lifted beside others
+    multiplies the interleavings); ``start_gaits`` the gaits raise_legs may start in, among
+    ``wave`` (one leg at a time), ``grouped`` and ``free``. Every declared gait and ``free`` stay
+    among its choices. The defaults bound nothing.
+    """
     legs = draw(st.integers(min_legs, max_legs))
-    adjacency = draw(adjacencies(legs))
+    adjacency = draw(adjacencies(legs, adjacency))
     length = draw(st.sampled_from([0.4, 0.6, 1.0]))
     geometry = {
         "kind": "articulated", "body_length": length, "body_width": length / 2, "tread": length,
@@ -75,8 +107,9 @@ def spec_documents(draw, min_legs: int = 2, max_legs: int = 8) -> dict[str, Any]
         "move_body": {},
         "lower_legs": {},
     }
-    extras = draw(st.lists(st.sampled_from(_OPTIONAL), unique=True))
-    with_support = draw(st.booleans())
+    pool = _OPTIONAL if optional is None else tuple(n for n in _OPTIONAL if n in optional)
+    extras = draw(st.lists(st.sampled_from(pool), unique=True, max_size=max_optional)) if pool else []
+    with_support = draw(st.booleans()) if support is None else support
     if with_support:
         behaviors["support"] = {"exhibited_by": "operator"}
     for name in extras:
@@ -106,20 +139,45 @@ def spec_documents(draw, min_legs: int = 2, max_legs: int = 8) -> dict[str, Any]
     if extras:  # a few extra links between single-instance behaviors
         singles = [n for n in ("move_body", "lower_legs", *extras) if n != "step_leg"]
         extra = draw(st.lists(st.tuples(st.sampled_from(singles), st.sampled_from(singles),
-                                        st.sampled_from(["inhibit", "exhibit"])), max_size=3))
+                                        st.sampled_from(["inhibit", "exhibit"])), max_size=max_extra_links))
         links += [{"from": a, "to": b, "kind": k} for a, b, k in extra if a != b]
     order = draw(st.permutations(list(range(legs))))
     gaits: dict[str, Any] = {"wave": [[leg] for leg in order]}
     if adjacency:
-        gaits["grouped"] = _independent_groups(legs, adjacency, list(order))
-    behaviors["raise_legs"]["params"] = {"gait": {"default": draw(st.sampled_from(sorted(gaits) + ["free"])),
-                                                  "choices": sorted(gaits) + ["free"]}}
+        gaits["grouped"] = _independent_groups(legs, adjacency, list(order), max_group)
+    choices = sorted(gaits) + ["free"]
+    starts = [g for g in choices if start_gaits is None or g in start_gaits] or ["wave"]
+    behaviors["raise_legs"]["params"] = {"gait": {"default": draw(st.sampled_from(starts)), "choices": choices}}
     invariants = [{"name": "cog-in-support", "always": "stable"}]
     if adjacency:
         invariants.append({"name": "adjacent-never-both-free", "never": "free(i) and free(j)",
                            "for": "(i, j) in adjacency"})
     return {"version": 1, "name": f"random-{legs}", "robot": {"legs": legs, "adjacency": adjacency, "geometry": geometry},
             "behaviors": behaviors, "links": links, "gaits": gaits, "invariants": invariants}
+
+
+SMALL_BOUNDS: dict[str, Any] = dict(support=False, optional=("roll", "pitch", "clearance", "move_legs"),
+                                    max_optional=2, max_extra_links=1, max_group=2, start_gaits=("wave", "grouped"))
+"""The :func:`spec_documents` bounds :func:`small_spec_documents` applies past its ``unbounded_legs``."""
+
+
+@st.composite
+def small_spec_documents(draw, min_legs: int = 2, max_legs: int = 8, *, slips: bool = True,
+                         unbounded_legs: int = 3) -> dict[str, Any]:
+    """:func:`spec_documents` whose reachable state space stays small (a few thousand raw states) at any leg count.
+
+    Up to ``unbounded_legs`` legs, anything :func:`spec_documents` draws. Beyond, :data:`SMALL_BOUNDS`:
+    no support behavior and no step_leg (each adds links per adjacent pair or per leg), at most two
+    optional behaviors and one extra link, groups of at most two legs, no start in the free gait. With
+    ``slips`` (the checker will let footholds give way), every pair of legs is adjacent: one leg is off
+    the ground at a time and, with guarded slips, a foothold gives way only under the leg selected to
+    lift; next to a ladder of six or more legs slips alone take a network past 5,000 raw states.
+    """
+    legs = draw(st.integers(min_legs, max_legs))
+    if legs <= unbounded_legs:
+        return draw(spec_documents(min_legs=legs, max_legs=legs))
+    return draw(spec_documents(min_legs=legs, max_legs=legs, adjacency="complete" if slips else None,
+                               **SMALL_BOUNDS))
 
 
 def to_yaml(doc: Any, indent: int = 0) -> str:
