@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from hexnet.environment import foothold_may_give_way
 from hexnet.errors import UsageError
 from hexnet.graph import NetGraph
 from hexnet.runtime import Executor, MonitorRecord
@@ -165,7 +164,7 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
                 gone = False  # a foothold crumbled in this tick: the network has not sensed it yet
                 for leg in range(robot.legs):
                     if ex.state.phase[leg] is Phase.SUPPORT and faults.random() < p and not gone \
-                            and foothold_may_give_way(ex.sem, ex.state, ex.acts, leg):
+                            and ex.foothold_may_give_way(leg):
                         if world.crumble(leg):
                             crumbles += 1
                             gone = True
@@ -231,7 +230,7 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
                         "margin_m": round(r.margin, 4)} for r in ex.records],
         "tipped_over": tipped,
         "spontaneous_free_steps": ex.free_steps,
-        "faults": {"crumbled_footholds": crumbles},
+        "faults": {"crumbled_footholds": crumbles, "recovered_before_sensed": ex.recovered_unsensed},
         "gait_final": _gait_of(ex),
         "ticks": len(trace.ticks),
         "timing": {"wall_s": round(wall, 3), "real_time_factor": round(ex.time / wall, 1) if wall > 0 else None,

@@ -22,6 +22,7 @@ from operator import is_not
 from dataclasses import dataclass, field
 from typing import Callable
 
+from hexnet.environment import foothold_may_give_way
 from hexnet.errors import UsageError
 from hexnet.graph import NetGraph
 from hexnet.invariants import Invariants, Violation
@@ -41,6 +42,9 @@ CLEAR_HEIGHT = 0.01  # m above the terrain at which a lifting foot counts as cle
 RAISE_SPEED = 0.15  # m/s: how fast free_leg raises a bumped foot (the reflex)
 STALL_TICKS = 3  # ticks without body motion, while commanded, after which a stroke counts as blocked
 POSTURE_GAIN = 1.5  # 1/s: proportional gain of roll, pitch and clearance
+SEEK_STALL = 0.25  # a seeking foot that descends less than this share of its step has met the ground
+_STOPPED = math.inf  # the seek memory of a foot the ground has stopped
+ENVELOPE_SLACK = 0.005  # m: a stroke stops this far inside the stride envelope (the messages' latency)
 STEP_MEMO = 50_000  # transitions remembered (then forgotten all at once)
 
 
@@ -98,6 +102,12 @@ class Executor:
 
     ``mode`` SYNC delivers every message within the tick; ASYNC delays each
     message by a uniform draw from ``delay`` seconds (seeded), keeping per-link order.
+
+    The spec's ``messages.max_delay`` is honoured, as the checker assumes it: a percept (a
+    world event) is taken only when no message in flight has already been overtaken by that
+    many percepts; with ``max_delay: 0`` the sensors are read only when no message is in
+    flight (the network settles before it looks at the world again). ``None`` (unbounded)
+    reads them every tick.
     """
 
     def __init__(self, graph: NetGraph, world: World, *, mode: Mode = Mode.ASYNC, control_hz: float = 20.0,
@@ -120,6 +130,16 @@ class Executor:
         self.params: list[dict[str, object]] = [dict(n.params) for n in graph.nodes]
         self.geometry = graph.spec.robot.geometry
         self.due: list[deque[float]] = [deque() for _ in range(self.sem.n_edges)]
+        self.max_delay: int | None = graph.spec.messages.max_delay
+        self.world_events = 0  # percepts applied so far: a message's age is how many came after it
+        self._born: list[deque[int]] = [deque() for _ in range(self.sem.n_edges)]
+        self.deferred = 0  # times the sensors were not read because messages were in flight (max_delay)
+        # A supporting foot seen out of contact while the sensors were not read. contact_leg's
+        # reflex (continuous) may find the ground again before the network reads them: such a
+        # loss is never a slip percept, only counted.
+        self._lost = [False] * graph.legs
+        self.recovered_unsensed = 0
+        self._seek_z: list[float | None] = [None] * graph.legs  # a seeking foot's height a tick ago
         self._pending: list[int] = []
         self._note_sends(None)
         sensors = world.sense()
@@ -149,11 +169,13 @@ class Executor:
         self._plan_acts: tuple[bool, ...] | None = None
         self._ups: tuple[bool, ...] = ()  # per leg: a free_leg behavior drives it
         self._plan: tuple[tuple[Action, int], ...] = ()  # the continuous actions of the active behaviors
+        self._idle: tuple[int, ...] = ()  # legs neither contact_leg nor free_leg drives
         self._plans: dict[tuple[bool, ...], tuple] = {}  # the above per activations seen
         self._moving = False
         self._pcache: list[dict[str, object]] = [{} for _ in graph.nodes]
         self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
+        self._backs = tuple(h[0] - self.geometry.stride / 2 + ENVELOPE_SLACK for h in self._homes)
         self._plan_for(self.acts)
         # Events are immutable values: the ones the executor applies again and again are made once.
         self._deliveries = tuple(Event.deliver(e) for e in range(self.sem.n_edges))
@@ -205,8 +227,11 @@ class Executor:
             self._steps[key] = nxt
         self.state = nxt
         self.events.append(event)
+        if event.kind is EventKind.PERCEPT:
+            self.world_events += 1
         if event.kind is EventKind.DELIVER:
             self.due[event.edge].popleft()
+            self._born[event.edge].popleft()
             if not self.due[event.edge]:
                 self._pending = [e for e in self._pending if e != event.edge]
         self._note_sends(before)
@@ -221,17 +246,19 @@ class Executor:
         if known is None:
             sem = self.sem
             ups = tuple(any(acts[k] for k in sem.up[leg]) for leg in range(sem.legs))
+            # Legs neither behavior drives (raise_legs inhibits contact_leg, support free_leg): held.
+            idle = tuple(leg for leg in range(sem.legs) if not ups[leg] and not any(acts[k] for k in sem.down[leg]))
             plan = []
             for k, kind in enumerate(self._kinds):
                 if acts[k]:
                     fn = ACTIONS.get(kind)
                     if fn is not None:
                         plan.append((fn, k))
-            known = (ups, any(acts[k] for k in sem.movers), tuple(plan))
+            known = (ups, any(acts[k] for k in sem.movers), tuple(plan), idle)
             if len(self._plans) > 10_000:
                 self._plans.clear()
             self._plans[acts] = known
-        self._ups, self._moving, self._plan = known
+        self._ups, self._moving, self._plan, self._idle = known
 
     def _note_sends(self, before) -> None:
         """Give each newly sent message a delivery time (seeded), keeping per-link order."""
@@ -250,11 +277,14 @@ class Executor:
             if len(due) == n:
                 continue
             had = bool(due)
+            born = self._born[e]
             while len(due) < n:
                 t = now if self.mode is Mode.SYNC else now + self.rng.uniform(lo, hi)
                 due.append(max(t, due[-1]) if due else t)
+                born.append(self.world_events)
             while len(due) > n:  # a coalesced send cancelled the newest undelivered message
                 due.pop()
+                born.pop()
             if had != bool(due):
                 emptied = True
         if emptied or before is None:
@@ -276,6 +306,25 @@ class Executor:
                 return progressed
             self.apply(self._deliveries[best])
             progressed = True
+
+    def world_may_move(self) -> bool:
+        """Whether a percept may be taken now under the spec's ``messages.max_delay`` (class docstring)."""
+        bound = self.max_delay
+        if bound is None or not self._pending:
+            return True
+        if bound == 0:
+            return False
+        # Per-link FIFOs: a link's oldest message is its most overtaken one.
+        now = self.world_events
+        return all(now - self._born[e][0] < bound for e in self._pending)
+
+    def foothold_may_give_way(self, leg: int) -> bool:
+        """The environment's guard (:func:`hexnet.environment.foothold_may_give_way`) for fault injection.
+
+        Taken on the network's state once the network has sensed all its sensors show: a foothold
+        lost earlier and not yet sensed is a leg off the ground that the state does not show yet.
+        """
+        return not self.unread_percepts() and foothold_may_give_way(self.sem, self.state, self.acts, leg)
 
     def _sense_event(self, p: Percept, leg: int) -> Event:
         e = self._senses.get((p, leg))
@@ -300,14 +349,21 @@ class Executor:
         sem = self.sem
         applied = False
         legs = s.legs
+        if not self.world_may_move():
+            self.deferred += 1
+            return not self.unread_percepts(s) and self._advance_raisers(s)
         for leg in range(sem.legs):
             # The semantics says which percepts are possible; the sensors say which one happened.
             cands = self._cand[leg] if self.state is self._cand_state else None
             if cands is None:
                 cands = self._candidates(leg)
+            L = legs[leg]
+            if self._lost[leg]:
+                self._lost[leg] = False
+                if L.contact and self.state.phase[leg] is Phase.SUPPORT:
+                    self.recovered_unsensed += 1
             if not cands:
                 continue
-            L = legs[leg]
             for p, test in cands:
                 if test(L):
                     if p is Percept.BUMP:
@@ -315,13 +371,36 @@ class Executor:
                     self.apply(self._sense_event(p, leg))
                     applied = True
                     break
+            if applied and not self.world_may_move():
+                # The percept sent messages: they go first, and the legs not yet read wait for them.
+                return (not self.unread_percepts(s) and self._advance_raisers(s)) or applied
         state, acts = self.state, self.acts
         for k in sem.movers:
-            if acts[k] and not state.mem[k].moved and self._stroke_done(k, s):  # type: ignore[union-attr]
+            if acts[k] and not state.mem[k].moved and self.world_may_move() and self._stroke_done(k, s):  # type: ignore[union-attr]
                 self.apply(Event.sense(Percept.STROKE_DONE, node=sem.node_ids[k]))
                 applied = True
+        return self._advance_raisers(s) or applied
+
+    def unread_percepts(self, s: Sensors | None = None) -> bool:
+        """Whether the sensors (default: the latest) show a percept the network has not taken yet.
+
+        Percepts wait for messages in flight (``max_delay``). Meanwhile a raiser does not pick
+        the next group on a stale picture of the legs: a foothold that gave way beside that group
+        must be sensed first, as the checker's environment assumes.
+        """
+        if s is None:
+            s = self.sensors
+        for leg, L in enumerate(s.legs):
+            for p, test in self._candidates(leg):
+                if p is not Percept.DESCEND and test(L):
+                    return True
+        return False
+
+    def _advance_raisers(self, s: Sensors) -> bool:
+        """Let each raiser take the group step the semantics offers (the network's own decision, not a percept)."""
+        sem = self.sem
         if self.state is self._idle_raisers:
-            return applied  # the state in which no raiser could advance, unchanged since
+            return False  # the state in which no raiser could advance, unchanged since
         advanced = False
         for k in sem.raisers:
             groups = sem._advance_candidates(self.state, self.acts, k)
@@ -331,7 +410,7 @@ class Executor:
                 advanced = True
         if not advanced:
             self._idle_raisers = self.state
-        return applied or advanced
+        return advanced
 
     def _stroke_length(self) -> float:
         """Body advance per step: a leg's stroke (the stride) spread over the groups that support it."""
@@ -345,11 +424,18 @@ class Executor:
         return self.geometry.stride / max(1, groups)
 
     def _blocked(self, s: Sensors) -> list[int]:
-        """Supporting legs at the end of their reach: the body cannot advance further on them."""
+        """Supporting legs at the end of their reach or of the stride: the body must not advance on them.
+
+        The stride envelope (each supporting foot within half a stride of its nominal place,
+        horizontally) is what the checker proves the CoG margin over; a stroke ends at its back
+        edge, so the runtime stays inside what was proved whatever the gait history.
+        """
         phase = self.state.phase
         if self._blocked_for[0] is s and self._blocked_for[1] is phase:
             return self._blocked_for[2]
-        blocked = [leg for leg, L in enumerate(s.legs) if L.at_limit and phase[leg] is Phase.SUPPORT]
+        bx, backs = s.body.position[0], self._backs
+        blocked = [leg for leg, L in enumerate(s.legs)
+                   if phase[leg] is Phase.SUPPORT and (L.at_limit or L.foot_world[0] - bx <= backs[leg])]
         self._blocked_for = (s, phase, blocked)
         return blocked
 
@@ -368,8 +454,13 @@ class Executor:
         return self._fronts[leg]
 
     def _unweave(self, s: Sensors) -> None:
-        """A supporting leg at its limit: take one free-gait step (it moves the most limiting leg), then resume."""
-        blocked = self._blocked(s)
+        """A supporting leg at its limit: take one free-gait step (it moves the most limiting leg), then resume.
+
+        Only the reach counts here (paper, section 3.2): a foot at the back of its stride ends
+        strokes early until its gait steps it, which it does within one cycle.
+        """
+        phase = self.state.phase
+        blocked = [leg for leg, L in enumerate(s.legs) if L.at_limit and phase[leg] is Phase.SUPPORT]
         for k in self.sem.raisers:
             m = self.state.mem[k]
             assert isinstance(m, RaiseMemory)
@@ -383,13 +474,16 @@ class Executor:
                 self.resume_gait = None
 
     def _choose(self, events: list[Event], s: Sensors) -> Event:
-        """The free gait moves the most limiting leg: the one whose foot is furthest behind its hip."""
+        """The free gait moves the most limiting leg: one that blocks the body (at its reach or at the
+        back of its stride) first, then the one whose foot is furthest behind its hip."""
         if len(events) == 1:
             return events[0]
+        blocked = self._blocked(s)
 
-        def extension(e: Event) -> float:
-            return min(s.legs[leg].foot[0] - self._homes[leg][0] for leg in e.group)
-        return min(events, key=lambda e: (extension(e), e.group))
+        def rank(e: Event) -> tuple:
+            behind = min(s.legs[leg].foot[0] - self._homes[leg][0] for leg in e.group)
+            return (not any(leg in blocked for leg in e.group), behind, e.group)
+        return min(events, key=rank)
 
     # -- one control period -----------------------------------------------------------------------
     def tick(self) -> Sensors:
@@ -398,6 +492,11 @@ class Executor:
         self.events = []
         self.bumps_now = []
         was_moving = self._moving
+        if self._pending and self.max_delay is not None:
+            phase, lost = self.state.phase, self._lost
+            for leg, L in enumerate(s.legs):
+                if not L.contact and phase[leg] is Phase.SUPPORT:
+                    lost[leg] = True
         for _ in range(64):  # discrete events settle within the tick
             if not (self._deliver_due() | self._percepts(s)):
                 break
@@ -413,6 +512,10 @@ class Executor:
         ctx = _Ctx(self, s, self.dt, self.feet, 0.0, [])
         for fn, k in self._plan:
             fn(ctx, k)
+        for leg in self._idle:
+            L = legs[leg]
+            if L.contact:  # a planted foot nothing drives stays planted: posture must not lift it
+                self.feet[leg][2] = L.foot[2]
         self.body_speed = ctx.body_speed
         self.world.command(Command([(f[0], f[1], f[2]) for f in self.feet], ctx.body_speed, ctx.foot_speed))
         x0 = s.body.position[0]
@@ -452,16 +555,32 @@ def _contact(ctx: _Ctx, k: int) -> None:
     ex = ctx.ex
     leg = ex._legs_of[k]
     if ex._ups[leg]:
+        ex._seek_z[leg] = None
         return  # free_leg drives this leg; contact_leg yields (they are exclusive, paper Fig. 3)
     L = ctx.sensors.legs[leg]
     if not L.contact:
-        ctx.feet[leg][2] -= ex.param(k, "seek_speed") * 4 * ctx.dt  # move down until contact is restored
-    else:
-        # Track where the planted foot really is, so posture increments act on a consistent stance
-        # (a reference left below the surface would let the others' fit leave this foot hanging).
-        ctx.feet[leg][2] = L.foot[2]
-        if ex.state.phase[leg] is Phase.SUPPORT:
-            ctx.feet[leg][0], ctx.feet[leg][1] = L.foot[0], L.foot[1]
+        # Move down until contact is restored. A foot that did not descend over the last tick
+        # (its height from the joint encoders and the body's pose) has been stopped by the ground:
+        # it is held where it is rather than driven on into the ground, which with a failed
+        # contact sensor would lift the body off its other feet.
+        step = ex.param(k, "seek_speed") * 4 * ctx.dt
+        z = L.foot_world[2]
+        last = ex._seek_z[leg]
+        foot = ctx.feet[leg]
+        if last is not None and (last is _STOPPED or (z > last - SEEK_STALL * step and not L.at_limit)):
+            foot[2] = L.foot[2]
+            ex._seek_z[leg] = _STOPPED  # until the contact sensor agrees, or the leg lifts
+        else:
+            # From where the foot is: a reference left out of reach above it would not move it.
+            foot[2] = min(foot[2], L.foot[2]) - step
+            ex._seek_z[leg] = z
+        return
+    ex._seek_z[leg] = None
+    # Track where the planted foot really is, so posture increments act on a consistent stance
+    # (a reference left below the surface would let the others' fit leave this foot hanging).
+    ctx.feet[leg][2] = L.foot[2]
+    if ex.state.phase[leg] is Phase.SUPPORT:
+        ctx.feet[leg][0], ctx.feet[leg][1] = L.foot[0], L.foot[1]
 
 
 @action("free_leg")

@@ -15,10 +15,11 @@ executor with random message timing (early deliveries, changing delay bounds),
 environment events (crumbling footholds, under the checker's guard) and operator gait
 switches, and checks conformance after every step.
 
-Delivery bound: the runtime does not bound how many world events may overtake a message
-in flight (the spec's ``messages.max_delay``), so the model it is compared with has
-unbounded delivery (``max_delay=None``), which contains the bounded one. How often the
-runtime does overtake messages is counted (:attr:`ConformanceMonitor.overtaken`).
+Delivery bound: the executor honours the spec's ``messages.max_delay`` (a percept waits
+until no message in flight has been overtaken by that many world events), so the machine
+compares it with the model under the same bound the checker proves things for. A model
+built with ``max_delay=None`` (unbounded) contains every bounded one; how often the runtime
+takes a percept with a tracked message in flight is counted (:attr:`ConformanceMonitor.overtaken`).
 """
 
 from __future__ import annotations
@@ -152,18 +153,19 @@ def _difference(model: Model, want: ModelState, got: ModelState) -> str:
 
 def conformance_machine(graph: NetGraph, *, executor_factory=None, world: str = "kinematic",
                         environment: Environment | None = None, reduce: bool = False,
-                        max_depth: float = 0.01):
+                        max_depth: float = 0.01, max_delay_bound: int | None | str = "spec"):
     """A hypothesis ``RuleBasedStateMachine`` class checking the runtime of ``graph`` against its model.
 
     Run it with ``hypothesis.stateful.run_state_machine_as_test(cls, settings=...)`` or expose
     ``cls.TestCase`` to pytest. ``executor_factory(graph, world, **kw)`` builds the executor under
     test (default :class:`hexnet.runtime.Executor`). ``reduce`` compares on the sliced model (the
     checker's default) rather than the whole state. ``max_depth`` bounds crumbling footholds (m).
+    ``max_delay_bound`` is the model's delivery bound (default: the spec's ``messages.max_delay``,
+    which the executor honours; ``None`` compares with unbounded delivery).
     """
     from hypothesis import strategies as st
     from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, precondition, rule
 
-    from hexnet.environment import foothold_may_give_way
     from hexnet.run import make_world
     from hexnet.runtime import Executor
     from hexnet.testing.strategies import terrains
@@ -180,7 +182,6 @@ def conformance_machine(graph: NetGraph, *, executor_factory=None, world: str = 
             self.ex = None
             self.monitor = None
             self.world = None
-            self.unsensed = False  # a foothold gave way and the network has not ticked since
 
         @initialize(terrain=terrains(presets=("flat", "rough", "slope", "step"), size=(5.0, 2.0)),
                     seed=st.integers(0, 2**16), gait=st.sampled_from(gaits),
@@ -188,7 +189,8 @@ def conformance_machine(graph: NetGraph, *, executor_factory=None, world: str = 
         def start(self, terrain, seed, gait, max_delay):
             self.world = make_world(world, graph, terrain.build())
             self.ex = make(graph, self.world, seed=seed, delay=(0.0, max_delay), gait=gait)
-            model = Model(graph, environment=environment, max_delay=None, gait=gait, reduce=reduce, gaits=gaits)
+            model = Model(graph, environment=environment, max_delay=max_delay_bound, gait=gait, reduce=reduce,
+                          gaits=gaits)
             self.monitor = ConformanceMonitor(model, self.ex)
 
         @rule(n=st.integers(1, 20))
@@ -196,7 +198,6 @@ def conformance_machine(graph: NetGraph, *, executor_factory=None, world: str = 
             """The world and the network run for ``n`` control periods."""
             for _ in range(n):
                 tipped = self.ex.tick().body.tipped
-                self.unsensed = False
                 if tipped:
                     break
 
@@ -219,10 +220,9 @@ def conformance_machine(graph: NetGraph, *, executor_factory=None, world: str = 
             from hexnet.vocabulary import Phase
 
             ex = self.ex
-            if not self.unsensed and ex.state.phase[leg] is Phase.SUPPORT \
-                    and foothold_may_give_way(ex.sem, ex.state, ex.acts, leg) and self.world.crumble(leg, depth):
+            if ex.state.phase[leg] is Phase.SUPPORT \
+                    and ex.foothold_may_give_way(leg) and self.world.crumble(leg, depth):
                 ex.sensors = self.world.sense()
-                self.unsensed = True
 
         @rule(gait=st.sampled_from(gaits))
         def switch_gait(self, gait):

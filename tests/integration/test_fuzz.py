@@ -69,20 +69,22 @@ def test_the_campaign_finds_the_seeded_bug_and_saves_a_replayable_reproducer(cap
     assert cli.main(["fuzz", SPEC, "--replay", str(saved)]) == 0
 
 
-@pytest.mark.xfail(strict=True, reason="known: the hexapod tips when leg 0's foothold crumbles 15 cm while leg 2 "
-                   "swings, after a tetrapod-to-wave switch (README, Property campaigns); fix, then drop this mark")
 def test_the_saved_tip_over_reproducer_walks_safely(capsys):
-    """The reproducer hexnet fuzz found on the shipped spec (seed 1, example 58 of 1000) should walk safely."""
+    """The reproducer hexnet fuzz found on the shipped spec (seed 1, example 58 of 1000) walks safely.
+
+    It tipped when a stroke carried supporting feet 3 cm behind the stride envelope the checker
+    proves the margin over; a stroke now ends at the envelope's back edge."""
     saved = ROOT / "tests" / "specs" / "fuzz" / "hexapod_tips_after_deep_crumble.json"
     rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
     assert "tipped-over" not in capsys.readouterr().out
     assert rc == 0
 
 
-@pytest.mark.xfail(strict=True, reason="known: a foot-sensor dropout while a leg is lowered keeps contact_leg seeking; "
-                   "the body rises and a neighbour's foot loses contact (README, Property campaigns)")
 def test_the_saved_dropout_reproducer_walks_safely(capsys):
-    """The reproducer of the campaign without crumbles (seed 0, example 279 of 1000) should walk safely."""
+    """The reproducer of the campaign without crumbles (seed 0, example 279 of 1000) walks safely.
+
+    A frozen contact sensor kept contact_leg pushing a landed foot down, lifting the body off a
+    neighbour's foot; a seeking foot the ground has stopped (joint encoders) is now held."""
     saved = ROOT / "tests" / "specs" / "fuzz" / "hexapod_dropout_free_gait.json"
     rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
     assert "adjacent-never-both-free" not in capsys.readouterr().out

@@ -58,6 +58,26 @@ def test_an_executor_that_skips_an_inhibit_is_caught():
     assert "the steps before it:" in text
 
 
+class IgnoresMaxDelay(Executor):
+    """A broken executor: it reads the sensors every tick, whatever messages are in flight."""
+
+    def world_may_move(self) -> bool:
+        return True
+
+
+def test_an_executor_that_lets_percepts_overtake_messages_is_caught():
+    """The spec says max_delay 0; an executor that takes a percept with a message in flight breaks it."""
+    machine = conformance_machine(GRAPH, executor_factory=IgnoresMaxDelay)
+    with pytest.raises(ConformanceError) as info:
+        run_state_machine_as_test(machine, settings=settings(RUNS, max_examples=60, phases=[Phase.generate]))
+    assert "the model does not offer this event here" in str(info.value)
+
+
+def test_unbounded_model_contains_the_bounded_runtime():
+    """Compared with unbounded delivery (which contains every bound) the runtime conforms too."""
+    run_state_machine_as_test(conformance_machine(GRAPH, max_delay_bound=None), settings=settings(RUNS, max_examples=10))
+
+
 def test_monitor_counts_stutters_and_matches_on_a_plain_walk():
     """On a short walk the monitor matches every relevant event and counts sliced deliveries as stutters."""
     from hexnet.run import make_world
@@ -65,9 +85,11 @@ def test_monitor_counts_stutters_and_matches_on_a_plain_walk():
 
     world = make_world("kinematic", GRAPH, make_terrain("flat", size=(4.0, 2.0)))
     ex = Executor(GRAPH, world, seed=3)
-    monitor = ConformanceMonitor(Model(GRAPH, max_delay=None), ex)
+    gaits = sorted({g.name for g in GRAPH.gaits} | {"free"})  # the executor unweaves with free-gait steps
+    monitor = ConformanceMonitor(Model(GRAPH, gaits=gaits), ex)  # the spec's bound: max_delay 0
     for _ in range(200):
         ex.tick()
     assert monitor.steps > 100 and monitor.stutters > 0
+    assert monitor.overtaken == 0 and ex.deferred > 0  # percepts waited for the messages in flight
     assert monitor.steps - monitor.stutters > 20  # matched model steps
     assert monitor.model.encode(monitor._project(ex.state)) == monitor.model.encode(monitor.state)

@@ -158,6 +158,15 @@ def _raisers(ex) -> list[str]:
     return [ex.sem.node_ids[k] for k in ex.sem.raisers]
 
 
+def _foothold_lost(ex, faulty: FaultyWorld) -> bool:
+    """A leg the network counts as supporting is off the ground in truth (a dropout may hide it).
+
+    One foothold at a time is judged on the world, not on what the network has sensed.
+    """
+    phase = ex.state.phase
+    return any(not L.contact and phase[leg] is Phase.SUPPORT for leg, L in enumerate(faulty.world.sense().legs))
+
+
 def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", *, control_hz: float = 20.0,
                  record_phases: bool = False, executor_factory: Callable | None = None) -> Outcome:
     """Walk ``scenario`` with ``graph`` in the named world and return what happened.
@@ -165,7 +174,6 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
     ``executor_factory(graph, world, **kw)`` builds the executor (default
     :class:`hexnet.runtime.Executor`); tests pass a deliberately broken one.
     """
-    from hexnet.environment import foothold_may_give_way
     from hexnet.run import make_world
     from hexnet.runtime import Executor
 
@@ -218,7 +226,7 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
                 continue
             if f.kind in ("slip", "crumble"):
                 if gone or ex.state.phase[f.leg] is not Phase.SUPPORT \
-                        or not foothold_may_give_way(ex.sem, ex.state, ex.acts, f.leg):
+                        or not ex.foothold_may_give_way(f.leg) or _foothold_lost(ex, faulty):
                     if now - f.t < GUARD_WAIT_S:
                         still.append(f)
                     else:
