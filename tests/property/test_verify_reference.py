@@ -9,8 +9,8 @@ The networks have 2 to 8 legs, random links and gaits, under one of four environ
 (bumps and slips, either, neither). Past three legs the generator is bounded
 (:func:`~hexnet.testing.strategies.small_spec_documents`) so that most raw state spaces stay
 under the reference's limit: a network that does not is counted, not compared, and at least
-80 % must be compared. 100 networks in ``make test``, 5,000 under ``HEXNET_SOAK=1`` (``make
-soak`` prints the table).
+80 % must be compared. 100 networks in ``make test``, 5,000 under ``HEXNET_SOAK=1``; under it,
+or with ``HEXNET_FIGURES=1``, the table of networks compared per leg count is printed.
 """
 
 from __future__ import annotations
@@ -101,8 +101,9 @@ def tally(request):
     table = (f"reference explorer: {compared} of {total} random networks compared ({compared / total:.0%}), "
              "0 verdict disagreements; per leg count (compared/drawn): "
              + ", ".join(f"{n} legs {c}/{t}" for n, c, t in rows))
-    if SOAK:
-        request.config.pluginmanager.get_plugin("terminalreporter").write_line(table)
+    if SOAK or os.environ.get("HEXNET_FIGURES"):
+        with request.config.pluginmanager.getplugin("capturemanager").global_and_fixture_disabled():
+            print(f"\n{table}")
     assert compared >= MIN_COMPARED * total, table
 
 
