@@ -11,7 +11,7 @@ help:
 	@echo "make demo   - create .venv, install, lint, check, draw and walk spec/hexapod.yaml into $(OUT)/"
 	@echo "make test   - create .venv, install, run the whole test suite"
 	@echo "make bench  - run the benchmarks under bench/ (JSON on stdout)"
-	@echo "make soak   - long campaigns: 500 random networks against the reference explorer, 200 native vs SPIN, max_delay 1"
+	@echo "make soak   - long campaigns: 5,000 random networks (2 to 8 legs) against the reference explorer, 306 native vs SPIN, max_delay 1"
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
