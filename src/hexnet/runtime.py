@@ -175,6 +175,7 @@ class Executor:
         self._pcache: list[dict[str, object]] = [{} for _ in graph.nodes]
         self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
+        self._fronts_for: tuple = (None, self._fronts)  # (pitch, roll) -> levelled swing targets
         self._backs = tuple(h[0] - self.geometry.stride / 2 + ENVELOPE_SLACK for h in self._homes)
         self._plan_for(self.acts)
         # Events are immutable values: the ones the executor applies again and again are made once.
@@ -446,12 +447,31 @@ class Executor:
         stalled = self._stalled >= STALL_TICKS and not any(self.state.bump)
         if moved < self._stroke_length() - 1e-6 and not self._blocked(s) and not stalled:
             return False
-        phase, fronts = self.state.phase, self._fronts
+        phase, fronts = self.state.phase, self._levelled_fronts(s)
         return all(abs(self.feet[leg][0] - fronts[leg]) < 0.01 or phase[leg] is Phase.SUPPORT
                    for leg in range(self.sem.legs))
 
-    def _front_x(self, leg: int) -> float:
-        return self._fronts[leg]
+    def _levelled_fronts(self, s: Sensors) -> tuple[float, ...]:
+        """Body-frame x of each foot's swing target: the front of its stride, horizontally.
+
+        The stride envelope is horizontal (gravity-levelled); with the body pitched, a body-frame
+        front would land the foot ``height * sin(pitch)`` off it. Feet land at about the
+        supporting feet's mean body-frame height.
+        """
+        body = s.body
+        key = (body.pitch, body.roll)
+        if self._fronts_for[0] == key:
+            return self._fronts_for[1]
+        if abs(body.pitch) < 1e-9:
+            fronts = self._fronts
+        else:
+            cp, sp, cr, sr = math.cos(body.pitch), math.sin(body.pitch), math.cos(body.roll), math.sin(body.roll)
+            phase = self.state.phase
+            zs = [L.foot[2] for leg, L in enumerate(s.legs) if phase[leg] is Phase.SUPPORT]
+            z = sum(zs) / len(zs) if zs else -self.geometry.stride
+            fronts = tuple((f - sp * sr * h[1] - sp * cr * z) / cp for f, h in zip(self._fronts, self._homes))
+        self._fronts_for = (key, fronts)
+        return fronts
 
     def _unweave(self, s: Sensors) -> None:
         """A supporting leg at its limit: take one free-gait step (it moves the most limiting leg), then resume.
@@ -618,9 +638,10 @@ def _move_body(ctx: _Ctx, k: int) -> None:
 def _move_legs(ctx: _Ctx, k: int) -> None:
     ex = ctx.ex
     phase, bump = ex.state.phase, ex.state.bump
+    fronts = ex._levelled_fronts(ctx.sensors)
     for leg in range(ex.sem.legs):
         if phase[leg] is Phase.FREE and not bump[leg]:
-            front = ex._fronts[leg]
+            front = fronts[leg]
             step = ex.param(k, "swing_speed") * 3 * ctx.dt
             foot = ctx.feet[leg]
             x = foot[0]
