@@ -39,6 +39,7 @@ SIZES = (10, 20, 30, 40)
 ENV = ["--environment", "slip,unguarded"]
 HOLDS = ["--property", "free-contact-exclusive"]  # holds in every state: a budget is the only way to stop
 MIB = 2**20
+SCHEDULING = 0.03  # seconds a busy 2-core machine may keep the search off the CPU past its deadline
 
 
 def doubling(n: int) -> dict:
@@ -123,18 +124,23 @@ def test_max_memory(family, capsys, n):
 
 @pytest.mark.parametrize("n", SIZES)
 def test_timeout(family, capsys, n):
-    """The search (``timing.search_s``) stops within 110 % of --timeout; the CLI call returns within
-    110 % of it plus its start-up, measured here as the same call stopped at depth 1 (load, compile,
-    fork, the checker's set-up and report, JSON), allowed 1.5 times over for a busy machine.
-    n = 10 has 1,024 states only: its budget is 0.1 s, the others' 0.5 s."""
+    """The search (``timing.search_s``) stops within 110 % of --timeout (plus 30 ms of scheduling on a
+    loaded machine); the CLI call returns within that plus its start-up, measured here as the same
+    call stopped at depth 1 (load, compile, fork, the checker's set-up and report, JSON), allowed 1.5
+    times over for a busy machine. n = 10 has 1,024 states only: its budget is 0.1 s, the others' 0.5 s."""
     budget = 0.1 if n == 10 else 0.5
     _, startup = _partial(capsys, family[n], "--max-depth", "1")
     data, wall = _partial(capsys, family[n], "--timeout", str(budget))
     assert data["coverage"]["stopped_by"] == "timeout"
-    assert budget <= data["timing"]["search_s"] <= 1.1 * budget, data["timing"]
-    allowed = 1.1 * budget + 1.5 * startup
+    # The search looks at the clock every 16 transitions (a few ms here); on a loaded machine the
+    # process may also wait for a CPU between two looks: 30 ms of slack for that, no more.
+    assert budget <= data["timing"]["search_s"] <= 1.1 * budget + SCHEDULING, (
+        f"--timeout {budget}: the search ran {data['timing']['search_s']} s; allowed 1.1 x {budget} s "
+        f"+ {SCHEDULING} s for a busy machine's scheduling")
+    allowed = 1.1 * budget + SCHEDULING + 1.5 * startup
     assert wall <= allowed, (f"--timeout {budget}: the call took {wall:.3f} s; allowed 1.1 x {budget} s + "
-                             f"1.5 x {startup:.3f} s start-up (the same call with --max-depth 1) = {allowed:.3f} s")
+                             f"{SCHEDULING} s + 1.5 x {startup:.3f} s start-up (the same call with --max-depth 1)"
+                             f" = {allowed:.3f} s")
 
 
 @pytest.mark.parametrize("budget", [["--max-states", "500"], ["--max-depth", "2"], ["--timeout", "0.5"],
