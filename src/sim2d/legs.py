@@ -23,14 +23,18 @@ from hexnet.errors import UsageError
 
 __all__ = ["PlanarLimits", "PlanarLeg", "LegBodies", "FOOT_RADIUS", "PAD_STIFFNESS", "PAD_TRAVEL"]
 
+_HALF_PI, _TWO_PI = math.pi / 2, 2 * math.pi
 FOOT_RADIUS = 0.02
 """m: radius of the foot's collision circle."""
 PAD_MASS = 0.2
 """kg: the sprung foot pad (its spring's period stays over four physics steps at 1/240 s)."""
 PAD_STIFFNESS = 12000.0
 """N/m: a foot carrying a sixth of the shipped hexapod's weight (50 N) compresses its pad 4 mm."""
-PAD_DAMPING = 60.0
-"""N s/m: about 0.6 of critical damping for the pad."""
+PAD_DAMPING = 100.0
+"""N s/m: damps the body's rocking on its pads, about 0.2 of critical for a sixth of the shipped
+hexapod's mass on a pad (the pad alone is overdamped). At 60 N s/m, 0.6 of critical for the pad
+alone, the body rocked at about 10 Hz, half the 20 Hz control rate, and on rough ground the
+feet's loads alternated by up to 60 N from one control tick to the next."""
 PAD_TRAVEL = 0.03
 """m: how far the pad can be pushed in before it bottoms out on the tibia."""
 PAD_PRELOAD = 0.001
@@ -43,12 +47,22 @@ class PlanarLimits:
     ``knee`` the tibia's angle from the femur's line (negative: folded clockwise, knee forward).
 
     The knee reaches -3.0 rad (172 deg) so a foot 0.20 m below the hip can lift 0.12 m on the
-    shipped hexapod's 0.22 m femur and 0.28 m tibia; the hip spans from pointing well backwards
-    to nearly straight up (a leg folded to lift its foot high raises its femur that far).
+    shipped hexapod's 0.22 m femur and 0.28 m tibia. The hip spans from pointing back and down
+    (-2.0 rad) to up and back past the vertical (2.6 rad): a folded leg lifting its foot onto or
+    over a rock almost as high as its hip raises its femur that far. The femur cannot point
+    straight back (the gap between the two ends, across +-pi), so the IK's one branch never
+    wraps from one end of the range to the other, which the servos would follow the long way
+    round, sweeping the foot through the ground.
+
+    ``top`` (m) is the highest the tibia's end may be above the hip: 0, the hip's own height, as
+    for the kinematic world's legs (femur at most 1.5 rad up, knee folded down at least 0.1 rad:
+    their foot stays below the hip). Above it the planar chain could only fold its tibia back
+    over a femur pointing up and back, a pose from which no straight path leads forward.
     """
 
-    hip: tuple[float, float] = (-2.9, 1.7)
+    hip: tuple[float, float] = (-2.0, 2.6)
     knee: tuple[float, float] = (-3.0, -0.08)
+    top: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("hip", "knee"):
@@ -57,12 +71,14 @@ class PlanarLimits:
                 raise UsageError(f"planar joint limits {name}: lower bound {lo} is above upper bound {hi}")
         if self.knee[1] > 0 or self.knee[0] < -math.pi:
             raise UsageError(f"planar knee limits {self.knee} must lie inside [-pi, 0] (knee forward)")
+        if not math.isfinite(self.top):
+            raise UsageError(f"planar leg top {self.top} must be a finite height (m)")
 
 
 class PlanarLeg:
     """Forward and inverse kinematics of a two-link leg with its hip at ``(hip_x, 0)``."""
 
-    __slots__ = ("hx", "femur", "tibia", "limits", "_ff_tt", "_2ft")
+    __slots__ = ("hx", "femur", "tibia", "limits", "_ff_tt", "_2ft", "_reach")
 
     def __init__(self, hip_x: float, femur: float, tibia: float, limits: PlanarLimits = PlanarLimits()):
         if femur <= 0 or tibia <= 0:
@@ -70,6 +86,7 @@ class PlanarLeg:
         self.hx, self.femur, self.tibia, self.limits = float(hip_x), float(femur), float(tibia), limits
         self._ff_tt = femur * femur + tibia * tibia
         self._2ft = 2 * femur * tibia
+        self._reach = self.reach()
 
     def fk(self, hip: float, knee: float) -> tuple[float, float]:
         """Foot (the tibia's end) in the body plane for joint angles ``(hip, knee)``."""
@@ -77,11 +94,48 @@ class PlanarLeg:
         return (self.hx + self.femur * math.cos(hip) + self.tibia * math.cos(a2),
                 self.femur * math.sin(hip) + self.tibia * math.sin(a2))
 
+    def reach(self) -> tuple[float, float]:
+        """The least and greatest hip-to-foot distance the knee's range allows (m)."""
+        lo, hi = self.limits.knee
+        return (math.sqrt(max(0.0, self._ff_tt + self._2ft * math.cos(lo))),
+                math.sqrt(self._ff_tt + self._2ft * math.cos(hi)))
+
+    def clamp(self, x: float, z: float) -> tuple[float, float]:
+        """``(x, z)`` moved down to ``limits.top`` if above it, then along the line from the hip onto
+        the knee's reach (the annulus between :meth:`reach`'s radii), a hair inside it."""
+        near, far = self._reach
+        z = min(z, self.limits.top - 1e-9)
+        dx, dz = x - self.hx, z
+        d = math.hypot(dx, dz)
+        if d < 1e-9:
+            return x, z
+        if d < near:
+            k = near * (1 + 1e-6) / d
+        elif d > far:
+            k = far * (1 - 1e-6) / d
+        else:
+            return x, z
+        return self.hx + dx * k, dz * k
+
+    def around(self, x: float, z: float, tx: float, tz: float, step: float) -> tuple[float, float]:
+        """From ``(x, z)``, ``step`` metres along the circle of the least reach towards ``(tx, tz)``,
+        the way round under the hip: how a foot whose straight path would pass too close to the hip
+        gets past it (the femur cannot fold over the top, see :class:`PlanarLimits`)."""
+        near = self._reach[0] * (1 + 1e-6)
+        # Angles about the hip as offsets from straight down, so the way between two of them that
+        # does not cross straight up is the way under the hip.
+        off = lambda a: (a + _HALF_PI + math.pi) % _TWO_PI - math.pi  # noqa: E731
+        o, ot = off(math.atan2(z, x - self.hx)), off(math.atan2(tz, tx - self.hx))
+        d = step / near
+        o = ot if abs(ot - o) <= d else o + math.copysign(d, ot - o)
+        return self.hx + near * math.cos(o - _HALF_PI), near * math.sin(o - _HALF_PI)
+
     def ik(self, x: float, z: float) -> tuple[float, float, bool]:
         """``(hip, knee, reachable)`` putting the tibia's end at ``(x, z)``; clamped when not reachable.
 
         Out of reach the knee is clamped for the distance (straight, or folded to its limit) and
-        the hip keeps pointing at the target; outside a joint range the joint is clamped.
+        the hip keeps pointing at the target; outside a joint range the joint is clamped; above
+        ``limits.top`` the joints are exact but the point counts as out of reach.
         """
         dx, dz = x - self.hx, z
         d2 = dx * dx + dz * dz
@@ -108,6 +162,8 @@ class PlanarLeg:
             ok, hip = False, lo
         elif hip > hi:
             ok, hip = False, hi
+        if z > self.limits.top:
+            ok = False
         return hip, knee, ok
 
 

@@ -25,9 +25,17 @@ angles, which are the targets of two position servos (:class:`sim2d.legs.LegBodi
 torque limit. The commanded body speed is not applied to the body: the body moves because the
 supporting legs' references move back (``step_leg``) and their feet grip.
 
-Torque limit (the spec has no actuator section): by default each joint can hold
-``mass * g * (femur + tibia) / 2``, half the robot's weight at the leg's full horizontal
-reach (74 Nm for the shipped hexapod); pass ``torque`` to change it.
+Out of reach (the knee's fold or stretch, the hip's range, or above the hip, see
+:class:`sim2d.legs.PlanarLimits`) the internal reference stops at the edge of the workspace, as a
+leg controller's clamp does: projected from the hip onto the knee's reach (a path heading into
+the hip goes round under it), else the furthest reachable point on the way from the last
+reachable reference; with nothing reachable the servos hold. The clamped IK would instead aim
+the femur at the unreachable point, and a target crossing the hip's range would swing the leg
+round the long way through the ground, kicking the body.
+
+Torque limit: each joint's is the spec's ``geometry.leg.max_torque`` (N m) when it gives one,
+else :func:`default_torque`, ``mass * g * (femur + tibia) / 2``: half the robot's weight held at
+the leg's full horizontal reach (74 N m for the shipped hexapod). ``torque`` overrides both.
 
 Sensing
 -------
@@ -37,11 +45,17 @@ All from physics after each step (the step's substeps at ``dt_inner``, default 1
 * ``force``: the vertical ground reaction on the foot, the mean of its contact impulses
   (arbiters) over the step's last quarter divided by that time; ``contact``: the pad touched the
   ground (in any substep for a foot that was in the air, in the last quarter otherwise), or is
-  within :data:`CONTACT_GAP` of it (:data:`RELEASE_GAP` for a foot already in contact).
-* ``bump``: a foot that was in the air at the end of the previous step touched the ground with
-  a peak contact force above ``bump_force`` (a vertical bump), or touched it through a contact
-  whose normal is closer to horizontal than vertical (a rock's side: a horizontal bump) with
-  that force.
+  within :data:`CONTACT_GAP` of it (:data:`RELEASE_GAP` for a foot already in contact). A foot in
+  contact is reported where it touches: a sole hovering within the release gap is reported on
+  the ground below it. The network holds a supporting foot where it is sensed, so it puts such a
+  foot back down each tick instead of letting it rise with the body's sway until it is a slip.
+* ``bump``: a swinging foot touched the ground with a peak contact force above ``bump_force``
+  (a vertical bump), or any foot touched it through a contact whose normal is closer to
+  horizontal than vertical (a rock's side: a horizontal bump) with that force. A foot is
+  swinging from when it leaves the ground until it is put down: it touched while its reference
+  was going down (contact_leg seeking the ground), or its reference then went down or back (a
+  stroke). So a swinging foot that brushed a rock top lightly and is then dragged onto it by
+  the swing still bumps once the force builds up, as the kinematic world's refused penetration.
 * ``at_limit``: the reference is out of the leg's reach or joint ranges.
 * ``clearance``: the sole's height above the ground straight below it (a segment query), 0 in
   contact. ``margin``: :func:`hexnet.geometry.margin` of the CoG over the feet in contact.
@@ -72,7 +86,8 @@ from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3
 from sim2d.ground import FEET_CATEGORY, Ground, HeightField, Patch, plane_filter
 from sim2d.legs import FOOT_RADIUS, LegBodies, PlanarLeg, PlanarLimits
 
-__all__ = ["Sim2dWorld", "STILL_SPEED", "TIP_PITCH", "FALLEN_HEIGHT", "CONTACT_GAP", "DT_INNER", "Stone"]
+__all__ = ["Sim2dWorld", "default_torque", "STILL_SPEED", "TIP_PITCH", "FALLEN_HEIGHT", "CONTACT_GAP", "DT_INNER",
+           "Stone"]
 
 DT_INNER = 1.0 / 240.0
 """s: the physics step (position servos are stable at it; see the module docstring)."""
@@ -86,8 +101,17 @@ TOUCH_PRESS = 0.004
 """m: how far a guarded foot presses its pad in where it touched down (about 50 N)."""
 RELEASE_GAP = 0.005
 """m: a foot in contact loses it only when its sole is this far above the ground (or it was in the air)."""
+_MOVE_EPS = 1e-4  # m: a reference moved less than this between commands has not moved
+_SWING_EPS = 0.003  # m: a reference raised or moved forward this much in one command is swinging
 _BODY_HEIGHT = 0.08  # m: thickness of the body box (its mass and moment; drawn, never collides)
 _LEG_MASS_SHARE = 0.02  # of the robot's mass, per link (femur and tibia): light legs, as on most walkers
+
+
+def default_torque(geometry: Geometry) -> float:
+    """N m: the joint torque limit when the spec gives none: half the robot's weight at full reach."""
+    leg = geometry.leg
+    assert leg is not None
+    return geometry.mass * GRAVITY * (leg.femur + leg.tibia) / 2
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,7 +152,7 @@ class Sim2dWorld:
                  default_foot_speed: float = 0.5, friction: float = 0.9, patches: Sequence[Patch] = (),
                  torque: float | None = None, joint_speed: float = 8.0, limits: PlanarLimits | None = None,
                  x_range: tuple[float, float] | None = None, loose_rocks: Sequence[Stone] = (),
-                 settle: float = 0.5, iterations: int = 30):
+                 settle: float = 0.5, iterations: int = 30, crumble_depth: float = 0.03):
         if geometry.kind is not GeometryKind.ARTICULATED or geometry.leg is None:
             raise UsageError("the sim2d world models articulated legs (hip and knee); "
                              f"this geometry is {geometry.kind.value}: use --world kinematic")
@@ -138,13 +162,18 @@ class Sim2dWorld:
             raise UsageError(f"default_foot_speed must be positive, not {default_foot_speed}")
         if friction < 0:
             raise UsageError(f"friction must not be negative, not {friction}")
+        if crumble_depth <= 0:
+            raise UsageError(f"crumble_depth must be positive, not {crumble_depth}")
+        self.crumble_depth = float(crumble_depth)
         self.geometry, self.terrain = geometry, terrain
         self.dt_inner = float(dt_inner)
         self.bump_force = float(bump_force)
         self.default_foot_speed = float(default_foot_speed)
         n = self._n = len(geometry.hips)
         leg_geo = geometry.leg
-        self.torque = (geometry.mass * GRAVITY * (leg_geo.femur + leg_geo.tibia) / 2) if torque is None else float(torque)
+        if torque is None:
+            torque = leg_geo.max_torque if leg_geo.max_torque is not None else default_torque(geometry)
+        self.torque = float(torque)
         if self.torque <= 0:
             raise UsageError(f"the joint torque limit must be positive, not {self.torque}")
         # Planes: one per distinct lateral foot offset, in order of first appearance.
@@ -202,11 +231,14 @@ class Sim2dWorld:
         for stone in loose_rocks:
             self._add_stone(stone)
         self._targets: list[tuple[float, float]] = [tuple(r) for r in self._refs]  # type: ignore[misc]
+        self._last_ok: list[tuple[float, float] | None] = [None] * n  # the last reference the leg could reach
         self._speeds = [self.default_foot_speed] * n
         self._reach = [True] * n
         self._time = 0.0
         self._tipped = False
         self._was_contact = [True] * n
+        self._swinging = [False] * n  # touched terrain during a swing and not put down since
+        self._placing = [False] * n  # the reference went down and has not been raised or swung since
         self._force = [0.0] * n
         self._contact = [True] * n
         self._bump = [False] * n
@@ -243,7 +275,7 @@ class Sim2dWorld:
             if not (math.isfinite(x) and math.isfinite(z)):
                 raise UsageError(f"foot target of leg {leg} is not finite: {f}")
             targets.append((x, z))
-        self._targets = targets
+        old, self._targets = self._targets, targets
         speeds = command.foot_speed
         if speeds:
             if len(speeds) != n:
@@ -253,6 +285,16 @@ class Sim2dWorld:
             self._speeds = [self.default_foot_speed] * n
         for leg, (x, z) in enumerate(targets):
             self._reach[leg] = self.kin[leg].ik(x, z + FOOT_RADIUS)[2]
+            dx, dz = x - old[leg][0], z - old[leg][1]
+            # Placing: the reference went down (contact_leg seeking the ground), and has not been
+            # raised or swung forward since (the network's few-millimetre adjustments aside).
+            if dz < -_MOVE_EPS and -dz >= abs(dx):
+                self._placing[leg] = True
+            elif dz > _SWING_EPS or dx > _SWING_EPS:
+                self._placing[leg] = False
+            if self._swinging[leg] and self._was_contact[leg] and (
+                    (dz < -_MOVE_EPS and -dz >= abs(dx)) or (dx < -_MOVE_EPS and -dx > abs(dz))):
+                self._swinging[leg] = False  # put down (lowered, or stroked as a support)
 
     def step(self, dt: float) -> Sensors:
         """Advance by ``dt`` seconds in substeps of at most ``dt_inner`` and return the new sensors."""
@@ -277,6 +319,7 @@ class Sim2dWorld:
         # the contact (and a bump) at the end of the step and decides.
         held: list[tuple[float, float] | None] = [None] * n
         airborne = [i for i in range(n) if not self._was_contact[i]]
+        watched = [i for i in range(n) if not self._was_contact[i] or self._swinging[i]]
         everyone = list(range(n))
         # The sole is the circle's lowest point in the world: the circle's centre is FOOT_RADIUS
         # above it along world z, which the body frame sees turned by -angle (fixed for the step:
@@ -290,7 +333,7 @@ class Sim2dWorld:
             # Swinging feet are watched every substep (touch, bump); all feet in the last quarter
             # of the step, whose mean contact impulse is the force the sensors report.
             last = k >= parts - tail
-            self._contacts(everyone if last else airborne, impulse_z if last else None, peak, side, touched)
+            self._contacts(everyone if last else watched, impulse_z if last else None, peak, side, touched)
             for i in airborne:
                 if held[i] is None and touched[i]:
                     bx, bz = self._sole_body(i)
@@ -303,8 +346,9 @@ class Sim2dWorld:
         return self._sensors
 
     # -- faults ------------------------------------------------------------------------------------
-    def crumble(self, leg: int, depth: float = 0.03, half_width: float = 0.05) -> bool:
-        """The foothold under a foot in contact gives way: the ground there sinks ``depth`` metres.
+    def crumble(self, leg: int, depth: float | None = None, half_width: float = 0.05) -> bool:
+        """The foothold under a foot in contact gives way: the ground there sinks ``depth`` metres
+        (default the world's ``crumble_depth``, 3 cm unless given).
 
         The ground of the leg's plane within ``half_width`` of the foot drops (a pit with upright
         walls); physics does the rest: the foot falls in and loses contact, and the leg's contact
@@ -316,7 +360,7 @@ class Sim2dWorld:
         if self._tipped or not self._sensors.legs[leg].contact:
             return False
         x = self._sensors.legs[leg].foot_world[0]
-        self.ground.sink(self.plane_of[leg], x, half_width, depth)
+        self.ground.sink(self.plane_of[leg], x, half_width, self.crumble_depth if depth is None else depth)
         return True
 
     def _add_stone(self, stone: Stone) -> None:
@@ -368,8 +412,60 @@ class Sim2dWorld:
             key = (ref[0], ref[1])
             if key != keys[leg]:  # a reference that holds needs no new IK
                 keys[leg] = key
-                hip, knee, _ok = self.kin[leg].ik(ref[0] + lift[0], ref[1] + lift[1])
+                kin = self.kin[leg]
+                hip, knee, ok = kin.ik(ref[0] + lift[0], ref[1] + lift[1])
+                if not ok:
+                    hip, knee, ok = self._reachable(leg, ref, lift, (tx, tz), self._speeds[leg] * h)
+                    keys[leg] = (ref[0], ref[1])
+                    if not ok:
+                        continue  # nothing reachable on the way: the servos hold their targets
+                self._last_ok[leg] = (ref[0], ref[1])
                 self.legs_bodies[leg].set_targets(hip, knee)
+
+    def _reachable(self, leg: int, ref: list[float], lift: tuple[float, float], target: tuple[float, float],
+                   step: float) -> tuple[float, float, bool]:
+        """Move an out-of-reach reference ``ref`` (in place) to a nearby point the leg can reach.
+
+        Along the line from the hip onto the knee's reach (beyond full stretch, or too close to the
+        hip; a foot whose path heads into the hip goes round under it, ``step`` metres a substep
+        towards ``target``); failing that, to the furthest reachable point on the way from the
+        last reachable reference (a joint range: the femur cannot point straight back). A real leg
+        controller clamps so: the clamped IK (:meth:`PlanarLeg.ik`) would instead aim the femur at
+        the unreachable point, and a target that crosses the hip's range would swing the leg round
+        the long way, through the ground. Returns the joints and whether a point was found (if not,
+        ``ref`` is put back on the last reachable reference, if any, and the servos hold).
+        """
+        kin = self.kin[leg]
+        last = self._last_ok[leg]
+        cx, cz = kin.clamp(ref[0] + lift[0], ref[1] + lift[1])
+        hip, knee, ok = kin.ik(cx, cz)
+        if ok and last is not None and step > 0:
+            # Projected onto the least reach, a step towards the hip makes no headway: go round.
+            tx, tz = target
+            gain = math.hypot(last[0] - tx, last[1] - tz) - math.hypot(cx - lift[0] - tx, cz - lift[1] - tz)
+            if gain < 0.25 * step:
+                ax, az = kin.around(last[0] + lift[0], last[1] + lift[1], tx + lift[0], tz + lift[1], step)
+                h2, k2, ok2 = kin.ik(ax, az)
+                if ok2:
+                    cx, cz, hip, knee = ax, az, h2, k2
+        if ok:
+            ref[0], ref[1] = cx - lift[0], cz - lift[1]
+            return hip, knee, True
+        if last is None:
+            return hip, knee, False
+        lo, hi, best = 0.0, 1.0, None
+        for _ in range(10):
+            mid = (lo + hi) / 2
+            h, k, good = kin.ik(last[0] + (ref[0] - last[0]) * mid + lift[0],
+                                last[1] + (ref[1] - last[1]) * mid + lift[1])
+            if good:
+                lo, best = mid, (h, k)
+            else:
+                hi = mid
+        ref[0], ref[1] = last[0] + (ref[0] - last[0]) * lo, last[1] + (ref[1] - last[1]) * lo
+        if best is None:
+            return hip, knee, False
+        return best[0], best[1], True
 
     def _contacts(self, legs: list[int], impulse_z: list[float] | None, peak: list[float], side: list[bool],
                   touched: list[int]) -> None:
@@ -439,7 +535,21 @@ class Sim2dWorld:
             # Hysteresis: a foot in contact keeps it until it is RELEASE_GAP clear of the ground or
             # was in the air through the step's last quarter (a lever of a few millimetres is no slip).
             contact = touched[i] > 0 or gap <= (RELEASE_GAP if self._was_contact[i] else CONTACT_GAP)
-            bump = contact and peak[i] > self.bump_force and (not self._was_contact[i] or side[i])
+            if contact:
+                # A foot counted as touching is reported where it touches: a sole hovering within
+                # the release gap is reported on the ground (the pad's compression is no gap), so
+                # the network, which holds a supporting foot where it is sensed, puts it back down
+                # instead of letting it rise with each sway of the body until it is a slip.
+                drop = gap - lb.compression()
+                if drop > 0:
+                    wz -= drop
+                    local = body.world_to_local((wx, wz))
+                    bx, bz = local.x, local.y
+            if not contact:
+                self._swinging[i] = True
+            elif not self._was_contact[i]:
+                self._swinging[i] = not self._placing[i]  # touched while swinging, not while being put down
+            bump = contact and peak[i] > self.bump_force and (self._swinging[i] or side[i])
             hip, knee = lb.femur.angle - angle, lb.tibia.angle - lb.femur.angle
             lo_h, hi_h = lb.leg.limits.hip
             lo_k, hi_k = lb.leg.limits.knee

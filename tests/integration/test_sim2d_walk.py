@@ -28,9 +28,9 @@ def hexapod():
     return hexnet.compile(hexnet.load(ROOT / "spec" / "hexapod.yaml"))
 
 
-def _walk(graph, terrain, minutes, gait="wave", seed=0, world="sim2d", **kw):
+def _walk(graph, terrain, minutes, gait="wave", seed=0, world="sim2d", world_kw=None, **kw):
     geo = graph.spec.robot.geometry
-    w = Sim2dWorld(geo, terrain) if world == "sim2d" else KinematicWorld(geo, terrain)
+    w = Sim2dWorld(geo, terrain, **(world_kw or {})) if world == "sim2d" else KinematicWorld(geo, terrain)
     return simulate(graph, w, minutes=minutes, gait=gait, seed=seed, **kw)
 
 
@@ -118,43 +118,53 @@ def test_bump_reflex_stops_the_body_and_lifts_the_leg_within_half_a_second(hexap
     assert not m["tipped_over"] and m["violations"] == []
 
 
-def test_lifting_both_front_legs_pitches_the_body_over(hexapod):
-    """A spec that lifts legs 0 and 3 together pitches the body nose down past the tip limit."""
+def test_lifting_both_front_legs_pitches_the_body_forward(hexapod):
+    """A spec that lifts legs 0 and 3 together: with the CoG over the middle feet the body pitches
+    nose down about them, lifting the rear feet off the ground (or tips over past the limit)."""
     graph = hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "front_pair_lift.yaml"))
     result = _walk(graph, make_terrain("flat", size=(6.0, 3.0)), 0.5, "front_pair")
-    assert result.metrics["tipped_over"]
-    pitches = [t.pitch for t in result.trace.ticks]
-    assert max(pitches) > TIP_PITCH and min(pitches) > -0.05  # forward (nose down), not backward
+    ticks = result.trace.ticks
+    pitches = [t.pitch for t in ticks]
+    assert max(pitches) > 0.1 and min(pitches) > -0.05  # forward (nose down), not backward
     assert _lifts(result, 2) == [0, 3]
+    rear_off = any(not t.contact[2] and not t.contact[5] for t in ticks)
+    assert result.metrics["tipped_over"] or rear_off
+    if result.metrics["tipped_over"]:
+        assert max(pitches) > TIP_PITCH
 
 
 def test_no_support_mutant_is_flagged_by_the_monitor(hexapod):
-    """With footholds crumbling, the no-support mutant lifts a neighbour of a slipped leg: the monitor flags it."""
+    """With footholds crumbling 10 cm deep (the foot takes half a second to find the ground), the
+    no-support mutant lifts a neighbour of a slipped leg: the monitor flags it."""
     graph = hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "mutants" / "no_support.yaml"))
-    m = _walk(graph, make_terrain("flat", size=(6.0, 3.0)), 1.5, seed=2, crumble_rate=4.0).metrics
+    m = _walk(graph, make_terrain("flat", size=(6.0, 3.0)), 1.5, seed=2, crumble_rate=4.0,
+              world_kw={"crumble_depth": 0.10}).metrics
     assert m["faults"]["crumbled_footholds"] > 5
     assert "adjacent-never-both-free" in {v["name"] for v in m["violations"]}
 
 
 def test_crumbling_footholds_are_recovered(hexapod):
-    """Footholds sink under supporting feet; each slip is sensed and contact_leg puts the foot down again."""
+    """Footholds sink under supporting feet; the slips are sensed and contact_leg puts the foot down again
+    (a foot that follows its sinking foothold down without losing contact is no slip: nearly all are)."""
     result = _walk(hexapod, make_terrain("flat", size=(6.0, 3.0)), 1.5, seed=2, crumble_rate=4.0)
     m = result.metrics
     assert m["faults"]["crumbled_footholds"] > 5 and not m["tipped_over"] and m["distance_m"] > 0.6
     events = [e for t in result.trace.ticks for e in t.events]
     slips = sum(e.startswith("percept slip") for e in events)
-    assert slips >= m["faults"]["crumbled_footholds"]
+    assert slips >= 0.9 * m["faults"]["crumbled_footholds"]
     last = result.trace.ticks[-1]
     assert sum(last.contact) >= 5  # support restored
 
 
-@pytest.mark.parametrize("seed", range(6 if SOAK else 2))
+@pytest.mark.parametrize("seed", range(6 if SOAK else 3))
 def test_shipped_spec_never_tips_over_on_rough_ground(hexapod, seed):
-    """Seeded rough terrains (Moore's law at its raw density): the shipped wave walk never tips over."""
+    """Seeded terrains of the rough preset (five times Moore's density): the shipped wave walk never
+    tips over, the monitor records no violation, and it keeps walking."""
     minutes = 10.0 if SOAK else 1.0
-    terrain = make_terrain("rough", seed=seed, size=(4.0 + 1.5 * minutes, 3.0), density=1.0)
+    terrain = make_terrain("rough", seed=seed, size=(4.0 + 1.5 * minutes, 3.0))
     m = _walk(hexapod, terrain, minutes, seed=seed).metrics
-    assert not m["tipped_over"] and m["distance_m"] > 0.5 * minutes
+    assert not m["tipped_over"] and m["violations"] == []
+    assert m["distance_m"] > 0.5 * minutes
 
 
 @pytest.mark.parametrize("preset, gait", [("flat", "wave"), ("flat", "tripod"), ("rough", "wave")])

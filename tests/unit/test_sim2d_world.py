@@ -215,3 +215,109 @@ def test_same_inputs_same_physics(geometry):
         s = hold(world, 0.5, [tuple(f) for f in feet])
         ends.append((s.body.position, s.body.pitch, tuple(leg.foot_world for leg in s.legs)))
     assert ends[0] == ends[1]
+
+
+def test_joint_torque_limit_comes_from_the_spec(geometry):
+    """geometry.leg.max_torque sets the servos' torque limit; without it the world derives
+    mass * g * (femur + tibia) / 2; joints too weak for the weight let the body sag to the ground."""
+    from dataclasses import replace
+
+    from sim2d.world import default_torque
+    flat = make_terrain("flat", size=(4.0, 2.0))
+    assert geometry.leg.max_torque is None
+    assert Sim2dWorld(geometry, flat, settle=0).torque == pytest.approx(default_torque(geometry))
+    assert default_torque(geometry) == pytest.approx(30 * GRAVITY * 0.5 / 2)
+    weak = replace(geometry, leg=replace(geometry.leg, max_torque=3.0))
+    world = Sim2dWorld(weak, flat, settle=0)
+    assert world.torque == 3.0
+    assert all(lb.hip_servo.max_force == 3.0 for lb in world.legs_bodies)
+    z0 = world.sense().body.position[2]
+    s = hold(world, 1.0)
+    assert z0 - s.body.position[2] > 0.05  # 3 N m cannot hold 30 kg up
+    strong = hold(Sim2dWorld(geometry, flat), 1.0)
+    assert abs(strong.body.position[2] - z0) < 0.02
+
+
+def test_reach_clamp_keeps_the_foot_on_its_side_of_the_hip():
+    """PlanarLeg.clamp puts a point too close to the hip, too far, or above the hip onto the leg's
+    reach; around() goes round the hip underneath; the hip's range has a gap (the femur cannot point
+    straight back) and nothing above the hip is reachable."""
+    leg = PlanarLeg(0.3, 0.22, 0.28)
+    near, far = leg.reach()
+    assert near == pytest.approx(0.0695, abs=1e-3) and far == pytest.approx(0.4996, abs=1e-3)
+    for x, z in [(0.31, -0.01), (0.3, -0.9), (0.5, 0.05), (0.25, 0.02)]:
+        cx, cz = leg.clamp(x, z)
+        assert leg.ik(cx, cz)[2], (x, z, cx, cz)
+    assert not leg.ik(0.35, 0.03)[2]  # above the hip: out of reach at any distance
+    # From behind the hip to in front of it, the way round is underneath.
+    x, z = 0.3 - near, -0.001
+    for _ in range(200):
+        x, z = leg.around(x, z, 0.3 + near, -0.001, 0.005)
+        assert z <= 1e-9 and math.hypot(x - 0.3, z) == pytest.approx(near, rel=1e-4)
+    assert x == pytest.approx(0.3 + near, abs=1e-4)
+    assert PlanarLimits().hip == (-2.0, 2.6) and PlanarLimits().top == 0.0
+
+
+def test_an_unreachable_reference_stops_the_foot_at_the_edge_of_its_reach(geometry):
+    """A reference raised above the hip and moved across in front of it: the foot stops at the top of
+    its workspace and follows along it; the joint targets never jump (no swing round through the
+    ground), the other feet stay loaded, and the body stays level."""
+    world = Sim2dWorld(geometry, make_terrain("flat", size=(4.0, 2.0)))
+    feet = [list(leg.foot) for leg in world.sense().legs]
+    hips = [], []
+    for k in range(40):
+        feet[1][2] = min(0.1, feet[1][2] + 0.02)  # up past the hip (z = 0 in the body frame)
+        feet[1][0] = -0.15 + 0.3 * k / 39  # from behind the hip to in front of it
+        world.command(Command([tuple(f) for f in feet]))
+        s = world.step(0.05)
+        servo = world.legs_bodies[1].hip_servo.phase
+        hips[0].append(servo)
+        hips[1].append(s.legs[1].foot[2])
+        assert s.legs[1].at_limit or k < 20
+        assert all(s.legs[leg].contact for leg in (0, 2, 3, 4, 5))
+        assert abs(s.body.pitch) < 0.05
+    assert max(abs(a - b) for a, b in zip(hips[0], hips[0][1:])) < 0.6  # rad per tick: no jump
+    assert max(hips[1]) <= 0.001  # the foot never above the hip
+
+
+def test_hovering_supporting_foot_is_reported_on_the_ground(geometry):
+    """A foot lifted 3 mm (within the release gap) still counts as touching, and is reported where
+    it would touch: commanding that position puts it back on the ground, loaded."""
+    world = Sim2dWorld(geometry, make_terrain("flat", size=(4.0, 2.0)))
+    feet = [list(leg.foot) for leg in world.sense().legs]
+    feet[4][2] += 0.003 + world.legs_bodies[4].compression()
+    s = hold(world, 0.5, [tuple(f) for f in feet])
+    assert s.legs[4].contact and s.legs[4].force < 5.0
+    assert s.legs[4].foot_world[2] == pytest.approx(0.0, abs=0.0015)  # on the ground, not 3 mm up
+    feet[4][2] = s.legs[4].foot[2] - 0.002
+    s = hold(world, 0.5, [tuple(f) for f in feet])
+    assert s.legs[4].contact and s.legs[4].force > 10.0
+
+
+def test_swinging_foot_dragged_onto_a_rock_top_bumps(geometry):
+    """A lifted foot that brushes a low box's top and is then swung on over it bumps once the force
+    builds up (it is still swinging), while a foot lowered onto the ground does not."""
+    world = Sim2dWorld(geometry, block(0.86, 1.4, 0.10, "left"), start_x=0.5)
+    feet = [list(leg.foot) for leg in world.sense().legs]
+    z0 = feet[0][2]
+    feet[0][2] = z0 + 0.11  # a hair above the box top (0.10 m up)
+    s = hold(world, 0.5, [tuple(f) for f in feet])
+    assert not s.legs[0].contact
+    bumps = []
+    for _ in range(12):
+        feet[0][0] += 0.012
+        feet[0][2] -= 0.004  # sinking onto the box as it swings
+        world.command(Command([tuple(f) for f in feet]))
+        bumps.append(world.step(0.05).legs[0].bump)
+    assert any(bumps)
+    # A foot put down (lowered onto flat ground) is placed, not bumped.
+    flat = Sim2dWorld(geometry, make_terrain("flat", size=(4.0, 2.0)))
+    feet = [list(leg.foot) for leg in flat.sense().legs]
+    feet[3][2] += 0.05
+    hold(flat, 0.5, [tuple(f) for f in feet])
+    placed = []
+    for _ in range(12):
+        feet[3][2] -= 0.01
+        flat.command(Command([tuple(f) for f in feet]))
+        placed.append(flat.step(0.05).legs[3])
+    assert placed[-1].contact and not any(leg.bump for leg in placed[-6:])
