@@ -440,6 +440,11 @@ class Executor:
         self._blocked_for = (s, phase, blocked)
         return blocked
 
+    def _behind(self, s: Sensors) -> bool:
+        """Whether a supporting foot has reached the back edge of the stride envelope."""
+        phase, bx, backs = self.state.phase, s.body.position[0], self._backs
+        return any(phase[leg] is Phase.SUPPORT and L.foot_world[0] - bx <= backs[leg] for leg, L in enumerate(s.legs))
+
     def _stroke_done(self, k: int, s: Sensors) -> bool:
         moved = s.body.position[0] - self.move_start_x
         # The stroke ends at its length, or early when the body cannot go on: a supporting leg at
@@ -631,7 +636,10 @@ def _step(ctx: _Ctx, k: int) -> None:
 
 @action("move_body")
 def _move_body(ctx: _Ctx, k: int) -> None:
-    ctx.body_speed = ctx.ex.param(k, "body_speed")
+    ex = ctx.ex
+    # A supporting foot at the back of the stride envelope must not be pushed further: the body
+    # waits for the step that frees it. (At its reach the world itself refuses to move the body.)
+    ctx.body_speed = 0.0 if ex._behind(ctx.sensors) else ex.param(k, "body_speed")
 
 
 @action("move_legs")

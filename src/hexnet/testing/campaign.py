@@ -10,9 +10,11 @@ a runtime state, evaluated by :mod:`hexnet.invariants`, the checker's own defini
 the robot tipping over.
 
 Faults follow the checker's environment assumption where it states one: slips and
-crumbling footholds happen one at a time and only under a leg whose neighbours all
-stand, none selected for lifting or exhibited free (:func:`hexnet.environment.foothold_may_give_way`, the
-guard ``verify`` explores slips under). A planned slip the
+crumbling footholds happen one at a time (judged on the world, not on what the network has
+sensed) and only under a leg whose neighbours all stand, none selected for lifting or
+exhibited free (:func:`hexnet.environment.foothold_may_give_way`, the guard ``verify``
+explores slips under), and never under a leg whose foot sensors are out (a dropout: no
+network could sense that loss). A planned slip the
 guard refuses is retried for :data:`GUARD_WAIT_S` seconds, then counted as not injected.
 A stuck servo strikes a leg in the air (a supporting leg whose servos stop while the body
 moves is dragged off its foothold: a slip the guard excludes); a planned one waits the same
@@ -95,6 +97,12 @@ class FaultyWorld:
     def dropout(self, leg: int, until: float) -> None:
         reading = self._last.legs[leg] if self._last is not None else self.world.sense().legs[leg]
         self._stale[leg] = (until, reading)
+
+    def blind(self, leg: int, now: float) -> bool:
+        """Whether the leg's foot sensors are out now: a foothold lost under it could not be sensed
+        by any network (the encoders of a hanging, unloaded foot read as a planted one), so the
+        campaign loses none there."""
+        return leg in self._stale and now < self._stale[leg][0]
 
     def stick(self, leg: int, until: float) -> None:
         held = tuple(self._last_feet[leg]) if self._last_feet is not None else None
@@ -226,7 +234,8 @@ def run_scenario(graph: NetGraph, scenario: Scenario, world: str = "kinematic", 
                 continue
             if f.kind in ("slip", "crumble"):
                 if gone or ex.state.phase[f.leg] is not Phase.SUPPORT \
-                        or not ex.foothold_may_give_way(f.leg) or _foothold_lost(ex, faulty):
+                        or not ex.foothold_may_give_way(f.leg) or _foothold_lost(ex, faulty) \
+                        or faulty.blind(f.leg, now):
                     if now - f.t < GUARD_WAIT_S:
                         still.append(f)
                     else:
