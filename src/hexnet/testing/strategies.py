@@ -171,7 +171,7 @@ def small_spec_documents(draw, min_legs: int = 2, max_legs: int = 8, *, slips: b
     optional behaviors and one extra link, groups of at most two legs, no start in the free gait. With
     ``slips`` (the checker will let footholds give way), every pair of legs is adjacent: one leg is off
     the ground at a time and, with guarded slips, a foothold gives way only under the leg selected to
-    lift; next to a ladder of six or more legs slips alone take a network past 5,000 raw states.
+    lift. (With the ladder and slips, the least 8-leg network already has 5,538 raw states.)
     """
     legs = draw(st.integers(min_legs, max_legs))
     if legs <= unbounded_legs:
@@ -426,19 +426,23 @@ def gait_schedules(draw, gaits: list[str] | tuple[str, ...], seconds: float = 30
 @st.composite
 def scenarios(draw, graph, *, faults: tuple[str, ...] | None = None, seconds: tuple[float, float] = (5.0, 30.0),
               presets: tuple[str, ...] | None = None, gaits: tuple[str, ...] | None = None,
-              max_delay: float = 0.05, max_loss: float = 0.2):
+              max_delay: float = 0.05, max_loss: float = 0.2, clear_gaits: tuple[str, ...] = ()):
     """A whole :class:`~hexnet.testing.scenario.Scenario` for ``graph``: a walk of ``seconds``
     (a range), a terrain, delay windows, a fault plan of the ``faults`` kinds and gait switches.
 
     ``gaits`` (default: every gait of the spec and ``free``) are the starting and switched-to
-    gaits. Shrinks to a 5 s walk on flat ground with no delay, no fault and no switch.
+    gaits; those in ``clear_gaits`` only on terrain without rocks (as the paper uses the tripod,
+    and as the gait planner chooses it). Shrinks to a 5 s walk on flat ground with no delay, no
+    fault and no switch.
     """
     from hexnet.testing.scenario import Scenario
 
     length = draw(_tenths(*seconds))
     gaits = tuple(gaits) if gaits is not None else tuple(sorted({g.name for g in graph.gaits} | {"free"}))
-    start = draw(st.none() | st.sampled_from(gaits))
     terrain = draw(terrains(presets, size=(max(4.0, 1.5 + 0.12 * length), 2.0)))
+    if "rough" in terrain.preset:
+        gaits = tuple(g for g in gaits if g not in clear_gaits) or gaits
+    start = draw(st.none() | st.sampled_from(gaits))
     return Scenario(seconds=length, seed=draw(st.integers(0, 2**16)), gait=start, terrain=terrain,
                     delays=draw(delay_schedules(length, max_delay, max_loss)),
                     faults=draw(fault_plans(graph, length, faults, gaits=gaits)),
