@@ -123,8 +123,9 @@ class Stone:
     plane: int
 
 
-STILL_SPEED = 0.004
-"""m/s: a body slower than this has stopped (a fifth of the shipped spec's body speed; it sways)."""
+STILL_SPEED = 0.008
+"""m/s: a body slower than this has stopped (two fifths of the shipped spec's body speed: a bump
+pushes the body back and it springs forward again on its pads by up to 0.4 mm a control tick)."""
 
 
 class Sim2dWorld:
