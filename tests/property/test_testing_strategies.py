@@ -50,6 +50,21 @@ def test_scenarios_are_valid_and_survive_a_file(scenario):
 
 
 @settings(max_examples=6, deadline=None)
+@given(scenarios(GRAPH, seconds=(5.0, 10.0), gaits=("wave", "tripod"), clear_gaits=("tripod",)))
+def test_clear_gaits_are_drawn_only_on_terrain_without_rocks(scenario):
+    """--clear-gaits tripod: on rough terrain neither the start gait nor a switch nor a late planner's gait is the tripod."""
+    if "rough" in scenario.terrain.preset:
+        gaits = [scenario.gait] + [s.gait for s in scenario.switches] + [f.value for f in scenario.faults]
+        assert "tripod" not in gaits
+
+
+def test_clear_gaits_on_the_command_line_are_checked(capsys):
+    from hexnet import cli
+
+    assert cli.main(["fuzz", str(ROOT / "spec" / "hexapod.yaml"), "--clear-gaits", "tripd", "--examples", "1"]) == 2
+    assert "unknown gait 'tripd' in --clear-gaits" in capsys.readouterr().err
+
+
 @given(terrains())
 def test_terrains_build(spec):
     """Every drawn terrain builds, with the preset and seed it names."""

@@ -53,6 +53,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     fuzz.add_argument("--gaits", metavar="LIST",
                       help="comma-separated gaits to start with and switch to (default: every gait of the spec "
                            "and free); the shipped hexapod's tripod is for clear ground and tips on rocks")
+    fuzz.add_argument("--clear-gaits", metavar="LIST", default="",
+                      help="comma-separated gaits used only on terrain without rocks (flat, slope, step), as "
+                           "the paper uses the tripod (default: none); e.g. --clear-gaits tripod")
     fuzz.add_argument("--terrains", metavar="LIST",
                       help="comma-separated terrain presets (default flat, rough, slope, step, rough-slope, rough-step)")
     fuzz.add_argument("--seconds", type=_seconds, default=(5.0, 30.0), metavar="MIN:MAX",
@@ -174,6 +177,11 @@ def _strategy(graph, args, kinds):
         if bad or not gaits:
             raise UsageError(f"unknown gait {', '.join(map(repr, bad)) or repr(args.gaits)}; "
                              f"this spec declares: {', '.join(sorted(known))}")
+    clear = tuple(g.strip() for g in args.clear_gaits.split(",") if g.strip())
+    known = {g.name for g in graph.gaits} | {"free"}
+    if any(g not in known for g in clear):
+        raise UsageError(f"unknown gait {', '.join(repr(g) for g in clear if g not in known)} in --clear-gaits; "
+                         f"this spec declares: {', '.join(sorted(known))}")
     presets = None
     if args.terrains:
         presets = tuple(t.strip() for t in args.terrains.split(",") if t.strip())
@@ -186,7 +194,7 @@ def _strategy(graph, args, kinds):
         from hexnet.terrain import make_terrain
 
         make_world("sim2d", graph, make_terrain("flat", size=(2.0, 1.0)))  # a clear error if it is missing
-    return scenarios(graph, faults=kinds, seconds=args.seconds, presets=presets, gaits=gaits)
+    return scenarios(graph, faults=kinds, seconds=args.seconds, presets=presets, gaits=gaits, clear_gaits=clear)
 
 
 def _verdict(out) -> str:

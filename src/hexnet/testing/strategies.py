@@ -426,19 +426,28 @@ def gait_schedules(draw, gaits: list[str] | tuple[str, ...], seconds: float = 30
 @st.composite
 def scenarios(draw, graph, *, faults: tuple[str, ...] | None = None, seconds: tuple[float, float] = (5.0, 30.0),
               presets: tuple[str, ...] | None = None, gaits: tuple[str, ...] | None = None,
-              max_delay: float = 0.05, max_loss: float = 0.2):
+              max_delay: float = 0.05, max_loss: float = 0.2, clear_gaits: tuple[str, ...] = ()):
     """A whole :class:`~hexnet.testing.scenario.Scenario` for ``graph``: a walk of ``seconds``
     (a range), a terrain, delay windows, a fault plan of the ``faults`` kinds and gait switches.
 
     ``gaits`` (default: every gait of the spec and ``free``) are the starting and switched-to
-    gaits. Shrinks to a 5 s walk on flat ground with no delay, no fault and no switch.
+    gaits; those in ``clear_gaits`` only on terrain without rocks (as the paper uses the tripod,
+    and as the gait planner chooses it). Shrinks to a 5 s walk on flat ground with no delay, no
+    fault and no switch.
     """
     from hexnet.testing.scenario import Scenario
 
     length = draw(_tenths(*seconds))
     gaits = tuple(gaits) if gaits is not None else tuple(sorted({g.name for g in graph.gaits} | {"free"}))
-    start = draw(st.none() | st.sampled_from(gaits))
-    terrain = draw(terrains(presets, size=(max(4.0, 1.5 + 0.12 * length), 2.0)))
+    size = (max(4.0, 1.5 + 0.12 * length), 2.0)
+    if clear_gaits:  # the terrain first: it decides which gaits may be drawn
+        terrain = draw(terrains(presets, size=size))
+        if "rough" in terrain.preset:
+            gaits = tuple(g for g in gaits if g not in clear_gaits) or gaits
+        start = draw(st.none() | st.sampled_from(gaits))
+    else:
+        start = draw(st.none() | st.sampled_from(gaits))
+        terrain = draw(terrains(presets, size=size))
     return Scenario(seconds=length, seed=draw(st.integers(0, 2**16)), gait=start, terrain=terrain,
                     delays=draw(delay_schedules(length, max_delay, max_loss)),
                     faults=draw(fault_plans(graph, length, faults, gaits=gaits)),
