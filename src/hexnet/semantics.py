@@ -31,7 +31,7 @@ from typing import Callable, Iterable, Sequence
 from hexnet.errors import SemanticsError, UsageError
 from hexnet.expr import compile_condition
 from hexnet.graph import OPERATOR, NetGraph
-from hexnet.spec.model import LinkKind
+from hexnet.spec.model import REMEMBER_LAST, LinkKind
 from hexnet.vocabulary import FREE_GAIT, KINDS, Phase
 
 __all__ = ["Mode", "Percept", "EventKind", "Event", "Stage", "RaiseMemory", "MoveBodyMemory", "LowerMemory",
@@ -286,6 +286,10 @@ class Semantics:
         self.movers = tuple(k for k, kind in enumerate(self.kinds) if kind == "move_body")
         self.lowerers = tuple(k for k, kind in enumerate(self.kinds) if kind == "lower_legs")
         self.gait_groups = {g.name: g.groups for g in graph.gaits}
+        self.remembers_last = tuple(kind == "raise_legs" and graph.nodes[k].param(REMEMBER_LAST, True) is not False
+                                    for k, kind in enumerate(self.kinds))
+        """Per node: a raise_legs that keeps its memory of the group it just recovered (parameter
+        ``remember_last``, default true) and so never chooses a leg of it next."""
         self._adjacent = tuple(graph.neighbours(leg) for leg in range(self.legs))
         self._acts_cache: dict[tuple[bool, ...], tuple[bool, ...]] = {}  # pure function of the registers
         self.acts_cache_limit = 200_000
@@ -451,18 +455,21 @@ class Semantics:
             return []
         gait = m.pending_gait or m.gait
         groups = self.gait_groups.get(gait)
+        # The memory of the last legs moved (remember_last): no choice repeats a leg of the group just
+        # recovered. Without it, raise_legs chooses as if it had recovered nothing.
+        last = m.group if self.remembers_last[k] else ()
         if not groups:
-            return self._free_candidates(m.group, state.phase)
+            return self._free_candidates(last, state.phase)
         phase = state.phase
         if gait == m.gait and m.group in groups:
             nxt = groups[(groups.index(m.group) + 1) % len(groups)]
-            if not set(nxt) & set(m.group):
+            if not set(nxt) & set(last):
                 # A leg of the next group that slipped is still being placed: wait for it.
                 return [nxt] if all(phase[i] is Phase.SUPPORT for i in nxt) else []
         for g in groups:  # a gait switch: the first group that does not repeat a leg
-            if not set(g) & set(m.group):
+            if not set(g) & set(last):
                 return [g] if all(phase[i] is Phase.SUPPORT for i in g) else []
-        return self._free_candidates(m.group, phase)  # spontaneous free gait
+        return self._free_candidates(last, phase)  # spontaneous free gait
 
     def _free_candidates(self, last: tuple[int, ...], phase: Sequence[Phase]) -> list[tuple[int, ...]]:
         """Free-gait choices: any single supporting leg not just recovered whose neighbours all support."""

@@ -607,11 +607,13 @@ class _Writer:
 
         The gait's order is static, so per current group the rule is fixed: the next group of the gait (if
         disjoint, and only once it supports), the first disjoint group (a group outside the gait), or the free
-        gait's choices (a single supporting leg not just recovered whose neighbours support).
+        gait's choices (a single supporting leg not just recovered whose neighbours support). Under
+        ``remember_last: false`` "disjoint" and "not just recovered" are dropped, as in the semantics.
         """
         r = self.raisers.index(k)
         gait = str(self.g.node(self.sem.node_ids[k]).param("gait", FREE_GAIT))
         groups = [tuple(x) for x in self.sem.gait_groups.get(gait, ())]
+        remember = self.sem.remembers_last[k]  # remember_last: false, no choice avoids the group just recovered
         conds: dict[int, list[str]] = {}
 
         def add(target: int, cond: str) -> None:
@@ -619,7 +621,7 @@ class _Writer:
 
         def free_rule(cur: int, at: str) -> None:
             for leg in range(self.L):
-                if cur >> leg & 1:
+                if remember and cur >> leg & 1:
                     continue
                 c = self.all_phase((leg,) + tuple(self.sem._adjacent[leg]), _SUPPORT)
                 add(1 << leg, f"{at}{c}")
@@ -630,12 +632,13 @@ class _Writer:
                 free_rule(cur, at)
                 continue
             cur_t = self.groups[cur]
+            last = set(cur_t) if remember else set()
             if cur_t in groups:
                 nxt = groups[(groups.index(cur_t) + 1) % len(groups)]
-                if not set(nxt) & set(cur_t):
+                if not set(nxt) & last:
                     add(_mask(nxt), at + self.all_phase(nxt, _SUPPORT))
                     continue
-            first = next((x for x in groups if not set(x) & set(cur_t)), None)
+            first = next((x for x in groups if not set(x) & last), None)
             if first is not None:
                 add(_mask(first), at + self.all_phase(first, _SUPPORT))
             else:

@@ -30,8 +30,8 @@ def test_mutant_is_rejected_with_the_right_property(name):
     assert v.verdict == "violated" and result.name == prop and result.holds is False
     cex = result.counterexample
     assert cex is not None
-    if prop in ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-deadlock",
-                "bounded-fifo"):
+    if prop in ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-leg-recovered-twice",
+                "no-deadlock", "bounded-fifo"):
         _, violated = replay(Model(graph), cex.to_json())
         assert prop in violated
 
@@ -66,3 +66,52 @@ def test_unbounded_delay_shows_the_residual_race_of_the_shipped_spec():
     cex = v.properties[0].counterexample
     texts = [st.text for st in cex.steps]
     assert any("lift" in t for t in texts) and texts[-1].startswith("deliver inhibit raise_legs -> contact_leg")
+
+
+_GAIT_PARAM = "      gait: {default: wave, choices: [wave, tetrapod, tripod, free], doc: gait pattern (section 5)}\n"
+
+
+def _hexapod_with(*lines: str, gait: str = "wave") -> str:
+    text = pathlib.Path("spec/hexapod.yaml").read_text()
+    assert _GAIT_PARAM in text
+    return text.replace(_GAIT_PARAM, _GAIT_PARAM.replace("default: wave", f"default: {gait}") + "".join(lines), 1)
+
+
+def test_remember_last_defaults_to_today_s_memory():
+    """``remember_last: true`` written out is the default: the same states, transitions and verdicts."""
+    props = ("no-leg-recovered-twice", "adjacent-never-both-free", "no-deadlock")
+    for gait in ("wave", "free"):
+        implicit = check(hexnet.compile(hexnet.loads(_hexapod_with(gait=gait))), Options(properties=props))
+        explicit = check(hexnet.compile(hexnet.loads(_hexapod_with("      remember_last: true\n", gait=gait))),
+                         Options(properties=props))
+        assert implicit.verdict == explicit.verdict == "holds"
+        assert (implicit.states, implicit.transitions, implicit.depth) == (
+            explicit.states, explicit.transitions, explicit.depth)
+
+
+def test_without_the_memory_the_free_gait_may_recover_the_same_leg():
+    """The shortest counterexample of no_last_leg_memory: leg 0 recovered, then chosen again."""
+    from hexnet.semantics import Semantics
+
+    graph = hexnet.compile(hexnet.load(MUTANTS / "no_last_leg_memory.yaml"))
+    k = Semantics(graph).raisers[0]
+    assert Semantics(graph).remembers_last[k] is False
+    assert Semantics(hexnet.compile(hexnet.loads(_hexapod_with(gait="free")))).remembers_last[k] is True
+    cex = check(graph, Options(properties=("no-leg-recovered-twice",))).properties[0].counterexample
+    advances = [st.text for st in cex.steps if "advances" in st.text]
+    assert advances == ["raise_legs advances to legs [0]"], advances
+    assert cex.steps[-1].text == advances[-1]
+
+
+@pytest.mark.parametrize("value, shown", [("3", "the number 3"), ('"no"', "the text 'no'"), ("[true]", "a list")])
+def test_remember_last_must_be_a_boolean(value, shown):
+    from hexnet.errors import SpecError
+
+    text = _hexapod_with(f"      remember_last: {value}\n")
+    line = text.splitlines().index(f"      remember_last: {value}") + 1
+    with pytest.raises(SpecError) as info:
+        hexnet.loads(text, "hexapod.yaml")
+    diags = [d for d in info.value.diagnostics if "remember_last" in d.message]
+    assert len(diags) == 1 and diags[0].code == "E101", diags
+    d = diags[0]
+    assert (d.span.line, d.span.col) == (line, 22) and shown in d.message

@@ -14,8 +14,8 @@ from typing import Any
 from hexnet import expr as X
 from hexnet.diagnostics import Diagnostic, Severity, Span
 from hexnet.spec import units as U
-from hexnet.spec.model import (Behavior, Expr, Gait, Geometry, GeometryKind, Invariant, LegGeometry, Link,
-                               LinkKind, Messages, Param, Per, Ref, Robot, Source, Spec)
+from hexnet.spec.model import (REMEMBER_LAST, Behavior, Expr, Gait, Geometry, GeometryKind, Invariant, LegGeometry,
+                               Link, LinkKind, Messages, Param, Per, Ref, Robot, Source, Spec)
 from hexnet.spec.source import YMap, YNode, YScalar, YSeq
 from hexnet.vocabulary import FOR_NAMES, FREE_GAIT, GLOBAL_TERMS, INVARIANT_TERMS, KINDS
 
@@ -397,12 +397,12 @@ class _Builder:
                 except ValueError:
                     self.err(items["exhibited_by"].span, "E101",
                              f"{name}.exhibited_by is 'operator' or 'network', not {stext!r}")
-            params = self.params(items.get("params"), name)
+            params = self.params(items.get("params"), name, kind)
             doc = self.text(items.get("doc"), f"{name}.doc")
             out.append(Behavior(name, kind, per, src, tuple(params), doc, span))
         return out
 
-    def params(self, node, owner: str) -> list[Param]:
+    def params(self, node, owner: str, kind: str | None = None) -> list[Param]:
         m = self.mapping(node, f"{owner}.params")
         if m is None:
             return []
@@ -459,6 +459,11 @@ class _Builder:
                 elif rs is not None:
                     self.err(rs.span, "E101", f"{what}.range is [low, high]")
             if default is None and dnode is not None and not (isinstance(dnode, YScalar) and dnode.value is None):
+                continue
+            if kind == "raise_legs" and pname == REMEMBER_LAST and dnode is not None and not isinstance(default, bool):
+                # The semantics reads it (raise_legs' memory of the group it just recovered): a boolean.
+                self.err(dnode.span, "E101", f"{what} must be true or false, not {_describe(dnode)}",
+                         "write true (the default: never the same leg twice in a row) or false")
                 continue
             doc = self.text(pm.items.get("doc"), f"{what}.doc")
             out.append(Param(pname, default, unit, rng, choices, doc, pspan))

@@ -8,7 +8,12 @@ from dataclasses import dataclass, field
 from hexnet.diagnostics import Span
 
 __all__ = ["LinkKind", "Per", "Source", "Expr", "Ref", "Param", "Behavior", "Link", "Geometry",
-           "LegGeometry", "Robot", "Gait", "Invariant", "Spec", "GeometryKind", "Messages"]
+           "LegGeometry", "Robot", "Gait", "Invariant", "Spec", "GeometryKind", "Messages", "REMEMBER_LAST"]
+
+REMEMBER_LAST = "remember_last"
+"""raise_legs' boolean parameter (default true): it remembers the group it just recovered and never
+chooses a leg of it next (paper, sections 3.2 and 4.1). ``false`` drops that memory: the free gait may
+pick the leg it has just put down."""
 
 
 class LinkKind(enum.Enum):

@@ -49,6 +49,11 @@ M = {
                 [(L["support_inh"], L["support_inh"].replace('when: "free(i)"', 'when: "free(i) and free(j)"'))]),
  "tiny_fifo": ("one-message FIFOs: a send finds its link full", "bounded-fifo",
                 [("messages: {capacity: 4,", "messages: {capacity: 1,")]),
+ "no_last_leg_memory": ("raise_legs in the free gait without its memory of the last legs moved "
+                "(remember_last: false): it may recover the leg it has just put down", "no-leg-recovered-twice",
+                [("      gait: {default: wave, choices: [wave, tetrapod, tripod, free], doc: gait pattern (section 5)}\n",
+                  "      gait: {default: free, choices: [wave, tetrapod, tripod, free], doc: gait pattern (section 5)}\n"
+                  "      remember_last: {default: false, doc: the mutation (default true)}\n")]),
 }
 out = pathlib.Path("tests/specs/mutants")
 for name, (doc, prop, subs) in M.items():
