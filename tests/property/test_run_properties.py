@@ -18,12 +18,22 @@ GRAPH = hexnet.compile(hexnet.load(ROOT / "spec" / "hexapod.yaml"))
 SAFE = {"wave", "tetrapod", "free"}  # the tripod is for clear ground (see README, "Walking")
 
 
+@st.composite
+def _gait_plans(draw):
+    """A terrain and the gaits walked on it: the tripod too where the terrain has no rocks."""
+    preset = draw(st.sampled_from(["flat", "rough", "slope", "step"]))
+    gaits = sorted(SAFE | ({"tripod"} if preset != "rough" else set()))
+    start = draw(st.sampled_from(gaits))
+    switches = draw(st.lists(st.tuples(st.floats(0.1, 1.4), st.sampled_from(gaits)), max_size=3))
+    return preset, start, switches
+
+
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(preset=st.sampled_from(["flat", "rough", "slope", "step"]), seed=st.integers(0, 10_000),
-       max_delay=st.sampled_from([0.0, 0.02, 0.05, 0.15]), start=st.sampled_from(sorted(SAFE)),
-       switches=st.lists(st.tuples(st.floats(0.1, 1.4), st.sampled_from(sorted(SAFE))), max_size=3))
-def test_random_walks_keep_support_and_stability(preset, seed, max_delay, start, switches):
-    """Whatever the terrain, seed, delays and gait switches, adjacent legs are never both free and the robot never tips."""
+@given(plan=_gait_plans(), seed=st.integers(0, 10_000), max_delay=st.sampled_from([0.0, 0.02, 0.05, 0.15]))
+def test_random_walks_keep_support_and_stability(plan, seed, max_delay):
+    """Whatever the terrain, seed, delays and gait switches (the tripod on clear ground), adjacent legs
+    are never both free and the robot never tips."""
+    preset, start, switches = plan
     terrain = make_terrain(preset, seed=seed, size=(5.0, 3.0))
     world = KinematicWorld(GRAPH.spec.robot.geometry, terrain)
     result = simulate(GRAPH, world, minutes=1.5, gait=start, switches=sorted(switches), seed=seed,
