@@ -47,18 +47,19 @@ class Tick:
 
         Written out by hand because a long run writes tens of thousands of ticks; a test holds
         it to the ``json`` module's output. ``cache`` (a dict shared by the lines of one trace)
-        remembers how each foot position tuple was spelled.
+        remembers how each foot position tuple, contact and phase pattern was spelled.
         """
         body, feet = self.body, self.feet
-        nums = [repr(round(v, 4)) for v in (*body, self.margin, self.pitch, self.roll)]
-        nums.append(repr(round(self.t, 3)))
+        spell = _spell4
+        nums = [spell(v) for v in (*body, self.margin, self.pitch, self.roll)]
+        nums.append(_spell3(self.t))
         for f in feet:
             # A foot that has not moved is often the very tuple of the tick before: spelled once.
             seen = cache.get(id(f)) if cache is not None else None
             if seen is not None and seen[0] is f:
                 nums.extend(seen[1])
                 continue
-            text = [repr(round(v, 4)) for v in f]
+            text = [spell(v) for v in f]
             if cache is not None:
                 cache[id(f)] = (f, text)  # keeps f alive, so its id is not reused meanwhile
             nums.extend(text)
@@ -70,10 +71,23 @@ class Tick:
             template = _TEMPLATES[len(feet)] = (
                 '{"body": [%s, %s, %s], "bumps": [%s], "contact": [%s], "events": [%s], "feet": [' + legs
                 + '], "gait": %s, "margin": %s, "phase": [%s], "pitch": %s, "roll": %s, "t": %s}')
-        return template % (nums[0], nums[1], nums[2], ", ".join([str(int(b)) for b in self.bumps]),
-                           ", ".join(["1" if c else "0" for c in self.contact]),
-                           ", ".join(map(_quote, self.events)), *nums[7:], _quote(self.gait), nums[3],
-                           ", ".join([str(int(p)) for p in self.phase]), nums[4], nums[5], nums[6])
+        # Contact and phase patterns recur from tick to tick: spelled once per trace (keyed by value,
+        # under a tag so they cannot meet a foot's id).
+        contact, phase = self.contact, self.phase
+        contact_text = cache.get(("contact", contact)) if cache is not None else None
+        if contact_text is None:
+            contact_text = ", ".join(["1" if c else "0" for c in contact])
+            if cache is not None:
+                cache[("contact", contact)] = contact_text
+        phase_text = cache.get(("phase", phase)) if cache is not None else None
+        if phase_text is None:
+            phase_text = ", ".join([str(int(p)) for p in phase])
+            if cache is not None:
+                cache[("phase", phase)] = phase_text
+        return template % (nums[0], nums[1], nums[2],
+                           ", ".join([str(int(b)) for b in self.bumps]) if self.bumps else "", contact_text,
+                           ", ".join(map(_quote, self.events)) if self.events else "", *nums[7:], _quote(self.gait),
+                           nums[3], phase_text, nums[4], nums[5], nums[6])
 
     @staticmethod
     def from_json(d: dict) -> Tick:
@@ -111,6 +125,31 @@ class Trace:
 
 
 _TEMPLATES: dict[int, str] = {}
+
+
+def _spell4(v) -> str:
+    """``repr(round(v, 4))``, about twice as fast for the floats a trace holds.
+
+    Both ``round`` and ``%.4f`` round the exact binary value to 4 decimals the same way (David
+    Gay's correctly rounded conversion); ``repr`` then spells the nearest float by its shortest
+    round trip, which is those digits without trailing zeros as long as a float's spacing is
+    finer than 1e-4 (magnitudes below about 4.5e11). Anything else (ints, huge values, inf,
+    nan) takes the literal expression.
+    """
+    if type(v) is float and -1e11 < v < 1e11:
+        text = "%.4f" % v
+        text = text.rstrip("0")
+        return text + "0" if text[-1] == "." else text
+    return repr(round(v, 4))
+
+
+def _spell3(v) -> str:
+    """``repr(round(v, 3))``, as :func:`_spell4` (the tick's time)."""
+    if type(v) is float and -1e11 < v < 1e11:
+        text = "%.3f" % v
+        text = text.rstrip("0")
+        return text + "0" if text[-1] == "." else text
+    return repr(round(v, 3))
 
 
 def read_trace(lines: Iterable[str]) -> Trace:
