@@ -792,7 +792,7 @@ class KinematicWorld:
             (rising if targets[i][2] - bz > LIFT_THRESHOLD else steady).append(i)
         determined = False
         if rising and len(steady) >= 3:
-            z, roll, pitch, _gaps, determined = self._fit(steady)
+            z, roll, pitch, _gaps, determined = self._fit(steady, gaps=False)
             if determined:
                 cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
                 for i in rising:
@@ -803,7 +803,8 @@ class KinematicWorld:
                         support.remove(i)
                         released = True
         while True:
-            z, roll, pitch, gaps, _full = self._fit(support)
+            # The gaps are only looked at when some reference rose and the rest could not fix the pose.
+            z, roll, pitch, gaps, _full = self._fit(support, gaps=bool(rising) and not determined)
             if determined or not rising:
                 break
             # Of the feet whose references rose, the one the fit leaves hanging most (largest
@@ -826,14 +827,16 @@ class KinematicWorld:
         self._fit_key = key if not moved and not released else None
         return moved
 
-    def _fit(self, support: list[int]) -> tuple[float, float, float, list[tuple[int, float, float]], bool]:
+    def _fit(self, support: list[int], gaps: bool = True
+             ) -> tuple[float, float, float, list[tuple[int, float, float]], bool]:
         """Gauss-Newton fit of (z, roll, pitch) from the current pose, not applied.
 
         Minimises the squared mismatch between each planted foot's body-frame z and its target's
         z (exact rotations; x and y stay). Returns the pose and, for each foot whose target lies
         above its fitted position, ``(leg, residual, gap)``: the residual and the leave-one-out
         gap ``residual / (1 - leverage)``, how far above where the other feet hold it; and
-        whether the feet determine roll and pitch (else only z was fitted).
+        whether the feet determine roll and pitch (else only z was fitted). With ``gaps`` False
+        the gaps are not computed (an empty list): the common case, where nothing rose.
         """
         targets = self._targets
         fx, fy, fz = self._fx, self._fy, self._fz
@@ -841,7 +844,6 @@ class KinematicWorld:
         Z, roll, pitch = self._z, self._roll, self._pitch
         cr, sr, cp, sp = self._cr, self._sr, self._cp, self._sp
         full = len(support) >= 3
-        rows = []
         inv = None
         feet = [(i, fx[i] - X, fy[i] - Y, fz[i], targets[i][2]) for i in support]
         cos, sin = math.cos, math.sin
@@ -850,16 +852,13 @@ class KinematicWorld:
                 cr, sr, cp, sp = cos(roll), sin(roll), cos(pitch), sin(pitch)
             a11 = a12 = a13 = a22 = a23 = a33 = b1 = b2 = b3 = 0.0
             spcr, cpcr, cpsr, spsr = sp * cr, cp * cr, cp * sr, sp * sr
-            rows = []
-            add = rows.append
             jz = -cpcr  # the same for every foot
             jzjz = jz * jz
-            for i, dx, dy, z, tz in feet:
+            for _i, dx, dy, z, tz in feet:
                 dz = z - Z
                 f = spcr * dx - sr * dy + cpcr * dz - tz  # body-frame z minus its target
                 jr = -spsr * dx - cr * dy - cpsr * dz
                 jp = cpcr * dx - spcr * dz
-                add((i, f, jz, jr, jp))
                 a11 += jzjz
                 a12 += jz * jr
                 a13 += jz * jp
@@ -882,7 +881,18 @@ class KinematicWorld:
             Z += dz_
             roll += dr
             pitch += dp
-        gaps = []
+        if not gaps:
+            return Z, roll, pitch, [], inv is not None
+        # The last iteration's residuals and Jacobian rows, at the pose it started from (the loop
+        # leaves Z, roll, pitch and their sines and cosines there): the same floats it summed.
+        spcr, cpcr, cpsr, spsr = sp * cr, cp * cr, cp * sr, sp * sr
+        jz = -cpcr
+        rows = []
+        for i, dx, dy, z, tz in feet:
+            dz = z - Z
+            rows.append((i, spcr * dx - sr * dy + cpcr * dz - tz, jz, -spsr * dx - cr * dy - cpsr * dz,
+                         cpcr * dx - spcr * dz))
+        out = []
         if any(f < -1e-12 for _i, f, _a, _b, _c in rows):
             k = float(len(rows))
             for i, f, jz, jr, jp in rows:
@@ -895,8 +905,8 @@ class KinematicWorld:
                     lev = (c11 * jz * jz + c22 * jr * jr + c33 * jp * jp
                            + 2 * (c12 * jz * jr + c13 * jz * jp + c23 * jr * jp))
                 if lev < 1 - 1e-9:  # a foot the fit cannot do without never lets go this way
-                    gaps.append((i, -f, -f / (1 - lev)))
-        return Z, roll, pitch, gaps, inv is not None
+                    out.append((i, -f, -f / (1 - lev)))
+        return Z, roll, pitch, out, inv is not None
 
     def _apply_pose(self, z: float, roll: float, pitch: float, support: list[int]) -> bool:
         """Move the body to the fitted pose, or as far towards it as keeps the planted feet reachable."""
