@@ -110,9 +110,11 @@ def test_faster_gaits_walk_flat_ground_without_slips(hexapod, gait, seed):
 
 
 def test_fuzz_campaign_in_sim2d_finds_nothing(tmp_path, capsys):
-    """hexnet fuzz --world sim2d, wave and tetrapod, no faults: random terrains (presets, Moore
-    parameters, slopes, steps), message delays and losses, gait switches, and no violation."""
-    code = main(["fuzz", str(ROOT / "spec" / "hexapod.yaml"), "--world", "sim2d", "--examples", "15", "--seed", "1",
+    """hexnet fuzz --world sim2d --examples 30 --faults none --gaits wave,tetrapod: random terrains
+    (presets, Moore parameters, slopes, steps), message delays and losses, gait switches, and no
+    violation (the tetrapod on flat ground used to break adjacency at 4.4 s: feet that lost contact
+    for a tick as the body swayed)."""
+    code = main(["fuzz", str(ROOT / "spec" / "hexapod.yaml"), "--world", "sim2d", "--examples", "30",
                  "--faults", "none", "--gaits", "wave,tetrapod", "--out", str(tmp_path)])
     out = capsys.readouterr().out
     assert code == 0, out
