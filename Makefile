@@ -5,13 +5,14 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 OUT    ?= out
 
-.PHONY: demo test bench soak lint-specs clean help
+.PHONY: demo test bench soak mutation lint-specs clean help
 
 help:
 	@echo "make demo   - create .venv, install, lint, check, draw and walk spec/hexapod.yaml into $(OUT)/"
 	@echo "make test   - create .venv, install, run the whole test suite"
 	@echo "make bench  - run the benchmarks under bench/ (JSON on stdout)"
 	@echo "make soak   - long campaigns: 5,000 random networks (2 to 8 legs) against the reference explorer, 306 native vs SPIN, max_delay 1"
+	@echo "make mutation - mutation testing of hexnet.semantics and verify.search with mutmut, one worker (docs/mutation.md)"
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -72,6 +73,20 @@ soak: $(STAMP)
 	$(BIN)/hexnet fuzz tests/specs/mutants/late_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
 	@echo "make soak: 1000 walks with every fault (fails today: README, Property campaigns)"
 	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 1000 --seed 1 --faults all --gaits wave,tetrapod,free --out $(OUT)/fuzz
+
+# Not part of `make test`: hours on one busy core (docs/mutation.md). Results stay in mutants/ (`mutmut results`,
+# `mutmut show NAME`); a second run only tests mutants not yet tested or of functions changed since.
+mutation: $(STAMP)
+	@$(BIN)/python -c "import mutmut" 2>/dev/null || $(BIN)/python -m pip install --quiet -e '.[test,bench,mutation]'
+	@mkdir -p $(OUT)
+	nice -n 10 $(BIN)/mutmut run --max-children 1 > $(OUT)/mutmut-run.txt 2>&1 || { tail -20 $(OUT)/mutmut-run.txt; exit 1; }
+	@$(BIN)/mutmut export-cicd-stats > /dev/null
+	@$(BIN)/python -c "import json; s = json.load(open('mutants/mutmut-cicd-stats.json')); \
+	    keys = ('killed', 'timeout', 'survived', 'no_tests', 'suspicious', 'segfault', 'skipped'); \
+	    n = sum(s[k] for k in keys); d = s['killed'] + s['timeout']; \
+	    print('make mutation: %d of %d mutants tested; %d killed (%d by a timeout), %.1f %% of those tested; %d survived, %d without tests' \
+	          % (n, s['total'], d, s['timeout'], 100.0 * d / max(n, 1), s['survived'], s['no_tests']))"
+	@$(BIN)/mutmut results
 
 clean:
 	rm -rf $(VENV) $(OUT) build src/*.egg-info

@@ -1,0 +1,94 @@
+"""Tests written to kill mutants of the transition function (hexnet.semantics) that the rest of the
+focused selection let survive (docs/mutation.md). Each asserts behaviour of the semantics."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import hexnet
+from hexnet.errors import SemanticsError
+from hexnet.semantics import Event, EventKind, Percept, Semantics
+from hexnet.vocabulary import Phase
+
+ROOT = Path(__file__).resolve().parents[2]
+HEXAPOD = ROOT / "tests" / "specs" / "hexapod_paper_literal.yaml"
+
+
+@pytest.fixture(scope="module")
+def sem():
+    return Semantics(hexnet.compile(hexnet.load(HEXAPOD)))
+
+
+def _deliver_all(sem, s):
+    for _ in range(10_000):
+        pending = [e for e in range(sem.n_edges) if s.chans[e]]
+        if not pending:
+            return s
+        s = sem.step(s, Event.deliver(pending[0]))
+    raise AssertionError("does not quiesce")
+
+
+def test_raised_and_lowered_follow_the_selected_group(sem):
+    s = sem.initial(quiescent=True)
+    rl = sem.view(s, "raise_legs")
+    group = s.mem[sem.index["raise_legs"]].group
+    assert group and not rl.raised()
+    low = sem.view(s, "lower_legs")
+    assert not low.lowered() and not low.lowering(group[0])  # lower_legs inactive: nothing captured
+    for leg in group:
+        s = _deliver_all(sem, sem.step(s, Event.sense(Percept.LIFT, leg)))
+    assert not sem.view(s, "raise_legs").raised()  # lifting, not yet free
+    for leg in group[:-1]:
+        s = _deliver_all(sem, sem.step(s, Event.sense(Percept.CLEAR, leg)))
+    assert not sem.view(s, "raise_legs").raised()  # one leg of the group is still lifting
+    s = _deliver_all(sem, sem.step(s, Event.sense(Percept.CLEAR, group[-1])))
+    assert all(s.phase[i] is Phase.FREE for i in group)
+    assert sem.view(s, "raise_legs").raised()
+
+
+def test_lowered_holds_once_every_captured_leg_supports(sem):
+    """Walk the wave cycle until lower_legs captures the legs it places; lowered() follows their phases."""
+    s = sem.initial(quiescent=True)
+    low_k = sem.index["lower_legs"]
+    seen_lowering = seen_lowered = False
+    for _ in range(400):
+        low = s.mem[low_k].lowering
+        v = sem.view(s, "lower_legs")
+        if low is not None:
+            assert v.lowered() == all(s.phase[i] is Phase.SUPPORT for i in low)
+            assert all(v.lowering(i) == (i in low) for i in range(sem.legs))
+            seen_lowering |= bool(low) and not v.lowered()
+            seen_lowered |= bool(low) and v.lowered()
+        else:
+            assert not v.lowered() and not any(v.lowering(i) for i in range(sem.legs))
+        if seen_lowering and seen_lowered:
+            break
+        events = sem.enabled(s, environment=False)
+        percepts = [ev for ev in events if ev.kind is EventKind.PERCEPT]  # the robot first, then messages
+        s = sem.step(s, (percepts or events)[0])
+    assert seen_lowering and seen_lowered
+
+
+@pytest.mark.parametrize("event,text", [
+    (Event.sense(Percept.LIFT, 0), "percept lift leg 0"),
+    (Event.sense(Percept.CLEAR, 1), "percept clear leg 1"),
+    (Event.sense(Percept.STROKE_DONE, node="move_body"), "percept stroke_done move_body"),
+    (Event.sense(Percept.SLIP), "percept slip"),
+    (Event.operator("support", True), "operator enables support"),
+    (Event.operator("support", False), "operator disables support"),
+    (Event.advance("raise_legs", (2, 5)), "raise_legs advances to legs [2, 5]"),
+    (Event.set_gait("raise_legs", "wave"), "raise_legs gait set to wave"),
+    (Event.deliver(3), "deliver link #3"),
+])
+def test_describe_is_exact(event, text):
+    assert event.describe() == text
+
+
+def test_advancing_a_node_that_is_not_raise_legs_names_it(sem):
+    s = sem.initial(quiescent=True)
+    with pytest.raises(SemanticsError, match=r"^'move_body' is not a raise_legs behavior$"):
+        sem.step(s, Event.advance("move_body", (0,)))
+    with pytest.raises(SemanticsError, match=r"^None is not a raise_legs behavior$"):
+        sem.step(s, Event(EventKind.SET_GAIT, node=None, gait="wave"))

@@ -1,0 +1,213 @@
+"""Tests written to kill mutants of the checker core (verify.model, verify.search) that the rest of the
+focused selection let survive (docs/mutation.md). Each asserts behaviour: counts, verdicts, encodings."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import pytest
+
+import hexnet
+from verify.model import Model
+from hexnet.semantics import Event, Percept
+from verify.search import Budget, Finding, event_class, explore
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ROOT / "tests" / "corpus" / "check" / "holds-2legs-000" / "spec.yaml"
+
+
+@pytest.fixture(scope="module")
+def small():
+    return hexnet.compile(hexnet.load(SMALL))
+
+
+def test_bounded_delay_search_counts_are_exact(small):
+    """max_delay 1 keeps the ages of messages in flight: the state space is exactly this large."""
+    ex = explore(Model(small, max_delay=1))
+    assert (ex.states, ex.transitions, ex.depth) == (5739, 17821, 69)
+    assert explore(Model(small, max_delay=0)).states == 150
+
+
+def test_bounded_delay_encoding_round_trips(small):
+    """Every state reached with ages decodes back to itself (its relevant part), ages included."""
+    m = Model(small, max_delay=1)
+    level, seen = [m.initial()], set()
+    assert len(m.initial().ages) == len(m._tracked) and not any(map(any, m.initial().ages))
+    for _ in range(12):
+        nxt = []
+        for s in level:
+            raw = m.encode(s)
+            if raw in seen:
+                continue
+            seen.add(raw)
+            back = m.decode(raw)
+            assert m.encode(back) == raw and back.ages == s.ages
+            assert (back.net.phase, back.net.bump, back.net.mem) == (s.net.phase, s.net.bump, s.net.mem)
+            assert [back.net.chans[e] for e in m.relevant_edges] == [s.net.chans[e] for e in m.relevant_edges]
+            nxt += [t for _, t, _ in m.successors(s)]
+        level = nxt
+    assert any(any(a) for s in level for a in s.ages)  # some message was overtaken by a world event
+
+
+@pytest.fixture(scope="module")
+def tripod():
+    return hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "hexapod_tripod.yaml"))
+
+
+def test_symmetric_search_counts_are_exact(tripod):
+    """The front/back automorphism of the tripod network nearly halves the stored states, to exactly this
+    (30 levels deep; the whole graph is 7,452 states against 13,779, tests/property/test_reductions.py)."""
+    reduced = explore(Model(tripod), Budget(max_depth=30))
+    full = explore(Model(tripod, symmetry=False), Budget(max_depth=30))
+    assert (reduced.states, reduced.transitions, reduced.depth, reduced.frontier) == (989, 3612, 30, 9)
+    assert (full.states, full.transitions, full.depth, full.frontier) == (1744, 6328, 30, 13)
+    assert reduced.findings == full.findings == {}
+
+
+def test_orbit_is_the_least_encoding_of_the_state_and_its_image(tripod):
+    """orbit() (a byte permutation of the encoding) equals the least encoding of the mapped states."""
+    from verify.symmetry import apply
+
+    m = Model(tripod)
+    (auto,) = m.symmetry.group
+    level, seen, checked = [m.initial()], set(), 0
+    for _ in range(30):
+        nxt = []
+        for s in level:
+            raw = m.encode(s)
+            if raw in seen:
+                continue
+            seen.add(raw)
+            image = m.encode(apply(m, auto, s))
+            assert m.orbit(s, raw) == min(raw, image)
+            assert m.orbit(apply(m, auto, s), image) == m.orbit(s, raw)
+            checked += raw != image
+            nxt += [t for _, t, _ in m.successors(s)]
+        level = nxt
+    assert checked > 10  # most states are not their own image
+
+
+# -- bump response: a reflex that needs two deliveries (free_leg -> reflex -> move_body) ---------------
+_DIRECT_INHIBIT = '''  - from: "free_leg[i]"
+    to: "move_body"
+    kind: "inhibit"
+    for: "i in legs"
+    when: "bump(i)"
+'''
+_VIA_RELAY = '''  - {from: "free_leg[i]", to: reflex, kind: exhibit, for: "i in legs", when: "bump(i)"}
+  - {from: reflex, to: move_body, kind: inhibit}
+'''
+
+
+def _relayed_reflex(bound: int) -> Model:
+    text = SMALL.read_text(encoding="utf-8")
+    assert _DIRECT_INHIBIT in text
+    text = text.replace(_DIRECT_INHIBIT, _VIA_RELAY)
+    text = text.replace("  lower_legs: {}\n", "  lower_legs: {}\n  reflex: {kind: generic}\n")
+    text = text.replace("response_bound: 1", f"response_bound: {bound}")
+    return Model(hexnet.compile(hexnet.loads(text, f"<relayed reflex, bound {bound}>")))
+
+
+def test_bump_response_within_the_bound_records_the_steps_it_took(small):
+    m = Model(small)
+    assert explore(m, response_movers=m.sem.movers).bump_response == 1  # the direct inhibit: one delivery
+    for bound in (2, 3):
+        m = _relayed_reflex(bound)
+        ex = explore(m, response_movers=m.sem.movers)
+        assert "bump-response" not in ex.findings and ex.bump_response == 2
+
+
+def test_bump_response_beyond_the_bound_is_a_located_finding():
+    m = _relayed_reflex(1)
+    ex = explore(m, response_movers=m.sem.movers)
+    assert ex.bump_response == 0
+    f = ex.findings["bump-response"]
+    assert f == Finding("bump-response", "after a bump on leg 1, move_body is inhibited within 1 network steps",
+                        4, 4, "no schedule of 1 deliveries stops move_body", 0)
+    assert explore(m).findings.keys() == ex.findings.keys() - {"bump-response"}  # only asked for
+
+
+def test_event_classes_tell_events_apart():
+    """The unit of fairness: two different events never share a class."""
+    events = [Event.deliver(0), Event.deliver(1), Event.sense(Percept.LIFT, 0), Event.sense(Percept.LIFT, 1),
+              Event.sense(Percept.CLEAR, 0), Event.sense(Percept.STROKE_DONE, node="move_body"),
+              Event.sense(Percept.STROKE_DONE, node="move_body_2"), Event.advance("raise_legs", (0,)),
+              Event.advance("raise_legs", (1,)), Event.advance("raise_legs_2", (0,)),
+              Event.set_gait("raise_legs", "wave"), Event.set_gait("raise_legs", "tripod"),
+              Event.set_gait("raise_legs_2", "wave"), Event.operator("support", True),
+              Event.operator("roll", True)]  # (a toggle: only one of enable/disable is ever possible)
+    classes = [event_class(ev) for ev in events]
+    assert len(set(classes)) == len(events)
+    assert event_class(Event.sense(Percept.LIFT, 0)) == event_class(Event.sense(Percept.LIFT, 0))
+
+
+def test_a_kept_graph_is_never_symmetry_reduced(tripod):
+    """Liveness follows one leg, which an automorphism moves: with keep_graph every state is its own."""
+    kept = explore(Model(tripod), Budget(max_depth=30), keep_graph=True)
+    assert (kept.states, kept.transitions) == (1744, 6328)
+    assert len(kept.index) == kept.states and len(kept.edges) == kept.transitions
+
+
+def test_memory_budget_traces_only_when_asked(small):
+    ex = explore(Model(small), Budget(max_memory=1))
+    assert (ex.complete, ex.stopped_by) == (False, "max-memory") and ex.peak_bytes > 0
+    free = explore(Model(small))
+    assert free.complete and free.stopped_by is None and free.peak_bytes == 0
+
+
+def test_the_search_index_is_kept_only_with_the_graph(small):
+    assert explore(Model(small)).index is None
+    kept = explore(Model(small), keep_graph=True)
+    assert kept.index is not None and sorted(kept.index.values()) == list(range(kept.states))
+
+
+def test_symmetry_with_message_ages_maps_whole_states(tripod):
+    """With ages (max_delay 1) orbit() maps the state itself, the initial one included."""
+    reduced = explore(Model(tripod, max_delay=1), Budget(max_depth=12))
+    full = explore(Model(tripod, max_delay=1, symmetry=False), Budget(max_depth=12))
+    assert (reduced.states, reduced.transitions, reduced.frontier) == (677, 1640, 86)
+    assert (full.states, full.transitions, full.frontier) == (1312, 3167, 166)
+
+
+def test_a_violation_of_the_initial_state_is_found_at_depth_zero():
+    text = SMALL.read_text(encoding="utf-8").replace('min_margin: "0.025 m"', 'min_margin: "5 m"')
+    ex = explore(Model(hexnet.compile(hexnet.loads(text, "<a 5 m margin>"))))
+    assert ex.findings["cog-in-support"] == Finding("cog-in-support", "stable", 0, 0)
+
+
+@pytest.mark.parametrize("timeout,expected", [
+    (0.5, (9, 8, 6, 2)), (1.5, (17, 18, 8, 5)), (2.5, (23, 29, 9, 6)), (3.5, (29, 40, 10, 7)),
+    (4.5, (33, 51, 11, 6)), (5.5, (37, 61, 12, 3)),
+])
+def test_budgets_are_looked_at_every_16_expansions_or_transitions(small, monkeypatch, timeout, expected):
+    """A clock that ticks once per reading: the n-th look at the budget sees n seconds gone, so the
+    search stops at exactly the look after ``timeout``, with exactly this partial coverage."""
+    import verify.search as search
+
+    ticks = itertools.count()
+    monkeypatch.setattr(search.time, "perf_counter", lambda: float(next(ticks)))
+    ex = explore(Model(small), Budget(timeout=timeout))
+    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == expected
+    assert (ex.complete, ex.stopped_by) == (False, "timeout")
+
+
+@pytest.mark.parametrize("cap,expected", [(10, (10, 9, 6, 3)), (40, (40, 66, 15, 2)), (100, (100, 165, 39, 5))])
+def test_max_states_stops_at_exactly_the_cap(small, cap, expected):
+    ex = explore(Model(small), Budget(max_states=cap))
+    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == expected
+    assert (ex.complete, ex.stopped_by) == (False, "max-states")
+
+
+def test_deadlock_and_fifo_findings_are_the_first_ones_exactly():
+    """The first (shallowest) deadlock and FIFO overflow are kept, each with its text and location."""
+    stuck = explore(Model(hexnet.compile(hexnet.load(ROOT / "tests/corpus/check/violated-2legs-765/spec.yaml"))))
+    assert stuck.states == 12
+    assert stuck.findings["no-deadlock"] == Finding(
+        "no-deadlock", "some step of the network or the robot is always possible", 8, 6,
+        "nothing can happen but a bump or a slip: the network and the robot are stuck")
+    tiny = explore(Model(hexnet.compile(hexnet.load(ROOT / "tests/specs/mutants/tiny_fifo.yaml"))))
+    assert tiny.states == 3777
+    assert tiny.findings == {"bounded-fifo": Finding(
+        "bounded-fifo", "free_leg[1] -> contact_leg[1] never holds more than 1 messages", 479, 24,
+        "a send found the link's FIFO full", 1)}
