@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import random
+from bisect import insort
 from collections import deque
 from itertools import compress
 from operator import is_not
@@ -182,8 +183,10 @@ class Executor:
         self._deliveries = tuple(Event.deliver(e) for e in range(self.sem.n_edges))
         self._senses: dict[tuple[Percept, int], Event] = {}
         self._steps: dict[tuple[NetState, Event], NetState] = {}  # memo of the semantics' step
+        self._by_id: dict[int, tuple[NetState, dict]] = {}  # the same memo by identity (see _successor)
         self._blocked_for: tuple = (None, None, [])  # (sensors, phases, blocked legs) last computed
         self._verdicts: dict[NetState, list[Violation]] = {}  # memo of the invariants' violations
+        self._verdicts_by_id: dict[int, tuple[NetState, list[Violation]]] = {}
 
     # -- parameters (the planners' seam) ---------------------------------------------------------
     def param(self, k: int, name: str) -> float:
@@ -218,15 +221,7 @@ class Executor:
     def apply(self, event: Event) -> None:
         state = self.state
         before = state.chans
-        # The transition function is pure and a walk revisits its states: remember its answers.
-        key = (state, event)
-        nxt = self._steps.get(key)
-        if nxt is None:
-            nxt = self.sem.step(state, event)
-            if len(self._steps) >= STEP_MEMO:
-                self._steps.clear()
-            self._steps[key] = nxt
-        self.state = nxt
+        self.state = nxt = self._successor(state, event)
         self.events.append(event)
         if event.kind is EventKind.PERCEPT:
             self.world_events += 1
@@ -234,11 +229,40 @@ class Executor:
             self.due[event.edge].popleft()
             self._born[event.edge].popleft()
             if not self.due[event.edge]:
-                self._pending = [e for e in self._pending if e != event.edge]
+                self._pending.remove(event.edge)
         self._note_sends(before)
         self.acts = acts = self.sem.activations(self.state)
         if acts is not self._plan_acts:
             self._plan_for(acts)
+
+    def _successor(self, state: NetState, event: Event) -> NetState:
+        """``sem.step(state, event)``, remembered: the transition function is pure and a walk revisits
+        its states.
+
+        Looked up by identity first (the memo hands back the very successor objects, so a walk
+        mostly meets states it has seen as the same objects, and hashing a whole state is the
+        costly part), then by value.
+        """
+        known = self._by_id.get(id(state))
+        if known is not None and known[0] is state:
+            hit = known[1].get(id(event))
+            if hit is not None and hit[0] is event:
+                return hit[1]
+        else:
+            known = None
+        key = (state, event)
+        nxt = self._steps.get(key)
+        if nxt is None:
+            nxt = self.sem.step(state, event)
+            if len(self._steps) >= STEP_MEMO:
+                self._steps.clear()
+            self._steps[key] = nxt
+        if known is None:
+            if len(self._by_id) >= STEP_MEMO:
+                self._by_id.clear()
+            known = self._by_id[id(state)] = (state, {})  # holds state, so its id is not reused meanwhile
+        known[1][id(event)] = (event, nxt)
+        return nxt
 
     def _plan_for(self, acts: tuple[bool, ...]) -> None:
         """What follows from the activations alone: legs driven up, moving, the actions to run."""
@@ -269,7 +293,7 @@ class Executor:
         now = self.time
         lo, hi = self.delay
         old = before if before is not None else ((),) * len(chans)
-        emptied = False
+        pending = self._pending  # kept sorted: the links with messages in flight
         # The semantics rebuilds only the channels it changes: visit those (found at C speed).
         for e in compress(range(len(chans)), map(is_not, chans, old)):
             q = chans[e]
@@ -286,10 +310,11 @@ class Executor:
             while len(due) > n:  # a coalesced send cancelled the newest undelivered message
                 due.pop()
                 born.pop()
-            if had != bool(due):
-                emptied = True
-        if emptied or before is None:
-            self._pending = [e for e, due in enumerate(self.due) if due]
+            if had != bool(due):  # the link started or stopped carrying messages
+                if due:
+                    insort(pending, e)
+                else:
+                    pending.remove(e)
 
     def _deliver_due(self) -> bool:
         """Deliver every message due by now, oldest first (ties by link index)."""
@@ -542,7 +567,7 @@ class Executor:
             if L.contact:  # a planted foot nothing drives stays planted: posture must not lift it
                 self.feet[leg][2] = L.foot[2]
         self.body_speed = ctx.body_speed
-        self.world.command(Command([(f[0], f[1], f[2]) for f in self.feet], ctx.body_speed, ctx.foot_speed))
+        self.world.command(Command(list(map(tuple, self.feet)), ctx.body_speed, ctx.foot_speed))
         x0 = s.body.position[0]
         self.sensors = s = self.world.step(self.dt)
         self.time += self.dt
@@ -555,12 +580,23 @@ class Executor:
         if self.state is self._monitored:
             return  # no event this tick: the invariants' verdicts cannot have changed
         self._monitored = state = self.state
-        now = self._verdicts.get(state)  # the invariants are a pure function of the state
-        if now is None:
-            now = self.invariants.violations(state)
-            if len(self._verdicts) >= STEP_MEMO:
-                self._verdicts.clear()
-            self._verdicts[state] = now
+        # The invariants are a pure function of the state: remembered by identity (the states a walk
+        # revisits are mostly the memo's own objects), then by value, as in _successor.
+        seen = self._verdicts_by_id.get(id(state))
+        if seen is not None and seen[0] is state:
+            now = seen[1]
+        else:
+            now = self._verdicts.get(state)
+            if now is None:
+                now = self.invariants.violations(state)
+                if len(self._verdicts) >= STEP_MEMO:
+                    self._verdicts.clear()
+                self._verdicts[state] = now
+            if len(self._verdicts_by_id) >= STEP_MEMO:
+                self._verdicts_by_id.clear()
+            self._verdicts_by_id[id(state)] = (state, now)
+        if not now and not self._seen_violation:
+            return
         for v in now:
             key = (v.name, v.text)
             if key in self._seen_violation:
@@ -672,18 +708,21 @@ def _posture(ctx: _Ctx, k: int, axis: str) -> None:
         legs = s.legs
         ext = sum([-legs[leg].foot[2] for leg in planted]) / len(planted)
         err = ex.param(k, "desired_clearance") - ext
+        step = gain * err
         for f in ctx.feet:  # every leg, supporting or not (paper, section 2.2)
-            f[2] -= gain * err
+            f[2] -= step
     elif axis == "pitch":
         # Terrain-relative pitch: fit a plane to the supporting feet (paper, section 2.2).
         slope_x, _slope_y = _plane_slopes([s.legs[leg].foot_world for leg in planted])
         err = s.body.pitch - (-math.atan(slope_x) + ex.param(k, "desired_pitch"))
+        step = gain * err  # (gain * err) * x is what gain * err * x computes: the same floats
         for f in ctx.feet:
-            f[2] -= gain * err * f[0]
+            f[2] -= step * f[0]
     else:
         err = s.body.roll - ex.param(k, "desired_roll")  # roll is levelled against gravity
+        step = gain * err
         for f in ctx.feet:
-            f[2] += gain * err * f[1]
+            f[2] += step * f[1]
 
 
 def _plane_slopes(points) -> tuple[float, float]:
