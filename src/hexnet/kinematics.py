@@ -777,7 +777,7 @@ class KinematicWorld:
         (and unplants them); True if the pose changed.
         """
         targets = self._targets
-        key = (tuple([(i, targets[i][2]) for i in support]), self._x if self._sp else 0.0, self._z,
+        key = (tuple(support), tuple([targets[i][2] for i in support]), self._x if self._sp else 0.0, self._z,
                self._roll, self._pitch)
         if key == self._fit_key:
             self._update_joints(support)
@@ -985,37 +985,64 @@ class KinematicWorld:
             if w is None or w[0] is not x or w[1] is not y or w[2] is not z:
                 w = world[i] = (x, y, z)
             add(make(q, fb, w, f, touch, b, a, 0.0 if touch else z - h))
-        body = BodySensors((self._x, self._y, self._z), self._roll, self._pitch, self._margin, self._tipped)
-        return Sensors(self._time, tuple(legs), body)
+        body = _body_sensors((self._x, self._y, self._z), self._roll, self._pitch, self._margin, self._tipped)
+        return _sensors(self._time, tuple(legs), body)
 
 
-def _fast_leg_sensors():
-    """A :class:`LegSensors` constructor that fills the slots directly: twice as fast as the frozen
-    dataclass's ``__init__`` (six legs every tick). Falls back to the class itself unless it is
-    exactly the record this module was written against."""
-    names = ("joints", "foot", "foot_world", "force", "contact", "bump", "at_limit", "clearance")
-    if (tuple(f.name for f in dataclasses.fields(LegSensors)) != names or hasattr(LegSensors, "__post_init__")
-            or not all(isinstance(LegSensors.__dict__.get(n), types.MemberDescriptorType) for n in names)):
-        return LegSensors
-    s0, s1, s2, s3, s4, s5, s6, s7 = (LegSensors.__dict__[n].__set__ for n in names)
+def _fast_record(cls, names: tuple[str, ...]):
+    """A constructor of the frozen slotted dataclass ``cls`` that fills its slots directly: about
+    twice as fast as the dataclass's ``__init__`` (the world builds these every tick). Falls back
+    to the class itself unless it is exactly the record this module was written against (fields
+    ``names`` in that order, no ``__post_init__``, plain slots)."""
+    if (tuple(f.name for f in dataclasses.fields(cls)) != names or hasattr(cls, "__post_init__")
+            or not all(isinstance(cls.__dict__.get(n), types.MemberDescriptorType) for n in names)):
+        return cls
+    setters = tuple(cls.__dict__[n].__set__ for n in names)
     new = object.__new__
-    cls = LegSensors
+    if len(names) == 8:
+        s0, s1, s2, s3, s4, s5, s6, s7 = setters
 
-    def make(joints, foot, foot_world, force, contact, bump, at_limit, clearance):
-        o = new(cls)
-        s0(o, joints)
-        s1(o, foot)
-        s2(o, foot_world)
-        s3(o, force)
-        s4(o, contact)
-        s5(o, bump)
-        s6(o, at_limit)
-        s7(o, clearance)
-        return o
-    return make
+        def make8(a0, a1, a2, a3, a4, a5, a6, a7):
+            o = new(cls)
+            s0(o, a0)
+            s1(o, a1)
+            s2(o, a2)
+            s3(o, a3)
+            s4(o, a4)
+            s5(o, a5)
+            s6(o, a6)
+            s7(o, a7)
+            return o
+        return make8
+    if len(names) == 5:
+        s0, s1, s2, s3, s4 = setters
+
+        def make5(a0, a1, a2, a3, a4):
+            o = new(cls)
+            s0(o, a0)
+            s1(o, a1)
+            s2(o, a2)
+            s3(o, a3)
+            s4(o, a4)
+            return o
+        return make5
+    if len(names) == 3:
+        s0, s1, s2 = setters
+
+        def make3(a0, a1, a2):
+            o = new(cls)
+            s0(o, a0)
+            s1(o, a1)
+            s2(o, a2)
+            return o
+        return make3
+    return cls
 
 
-_leg_sensors = _fast_leg_sensors()
+_leg_sensors = _fast_record(LegSensors, ("joints", "foot", "foot_world", "force", "contact", "bump", "at_limit",
+                                         "clearance"))
+_body_sensors = _fast_record(BodySensors, ("position", "roll", "pitch", "margin", "tipped"))
+_sensors = _fast_record(Sensors, ("time", "legs", "body"))
 
 
 # -- benchmark ------------------------------------------------------------------------------------
