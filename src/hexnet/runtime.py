@@ -19,7 +19,7 @@ import random
 from bisect import insort
 from collections import deque
 from itertools import compress
-from operator import is_not
+from operator import is_, is_not
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -177,6 +177,7 @@ class Executor:
         self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
         self._fronts_for: tuple = (None, self._fronts)  # (pitch, roll) -> levelled swing targets
+        self._slopes_for: tuple = ((), (0.0, 0.0))  # (supporting feet's world positions, their plane's slopes)
         self._backs = tuple(h[0] - self.geometry.stride / 2 + ENVELOPE_SLACK for h in self._homes)
         self._plan_for(self.acts)
         # Events are immutable values: the ones the executor applies again and again are made once.
@@ -481,6 +482,19 @@ class Executor:
         return all(abs(self.feet[leg][0] - fronts[leg]) < 0.01 or phase[leg] is Phase.SUPPORT
                    for leg in range(self.sem.legs))
 
+    def _slopes(self, points: list) -> tuple[float, float]:
+        """:func:`_plane_slopes` of the supporting feet, remembered while they stay where they are.
+
+        A planted foot does not move in the world, and the world hands back the very same position
+        tuple for it tick after tick: the same tuples are the same plane.
+        """
+        last, slopes = self._slopes_for
+        if len(points) == len(last) and all(map(is_, points, last)):
+            return slopes
+        slopes = _plane_slopes(points)
+        self._slopes_for = (points, slopes)  # holds the tuples, so their ids are not reused meanwhile
+        return slopes
+
     def _levelled_fronts(self, s: Sensors) -> tuple[float, ...]:
         """Body-frame x of each foot's swing target: the front of its stride, horizontally.
 
@@ -713,7 +727,7 @@ def _posture(ctx: _Ctx, k: int, axis: str) -> None:
             f[2] -= step
     elif axis == "pitch":
         # Terrain-relative pitch: fit a plane to the supporting feet (paper, section 2.2).
-        slope_x, _slope_y = _plane_slopes([s.legs[leg].foot_world for leg in planted])
+        slope_x, _slope_y = ex._slopes([s.legs[leg].foot_world for leg in planted])
         err = s.body.pitch - (-math.atan(slope_x) + ex.param(k, "desired_pitch"))
         step = gain * err  # (gain * err) * x is what gain * err * x computes: the same floats
         for f in ctx.feet:
