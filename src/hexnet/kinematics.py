@@ -50,6 +50,7 @@ _CONTACT_EPS = 1e-4  # m: a foot this close above the surface touches it (and pl
 _PLANT_EPS = 1e-4  # m: a foot in contact plants when its target is at most this far above the surface
 _TOL = 1e-9  # rad or m: how far outside a limit still counts as inside (rounding)
 _HALF_PI = math.pi / 2
+_PI, _TWO_PI = math.pi, 2 * math.pi
 _atan2, _hypot, _cos, _sin, _acos = math.atan2, math.hypot, math.cos, math.sin, math.acos
 
 
@@ -139,18 +140,18 @@ class ArticulatedLeg:
         dy = foot[1] - self.hy
         z = foot[2]
         ok = True
-        ylo_t, yhi_t, klo_t, khi_t, hlo_t, hhi_t = self._tol
+        tol = self._tol  # the limits widened by the rounding tolerance, read where a limit is met
         # Yaw: the outward direction (-s sin q1, s cos q1) points at (dx, dy); a foot tucked behind
         # the yaw axis (towards the body) is the same plane with a negative radius.
         q1 = _atan2(-s * dx, s * dy)
         r = _hypot(dx, dy)
         if q1 > _HALF_PI:
-            q1 -= math.pi
+            q1 -= _PI
             r = -r
         elif q1 < -_HALF_PI:
-            q1 += math.pi
+            q1 += _PI
             r = -r
-        if q1 < ylo_t or q1 > yhi_t:
+        if q1 < tol[0] or q1 > tol[1]:
             ok = False
             q1 = self._ylo if q1 < self._ylo else self._yhi
             r = s * (dy * _cos(q1) - dx * _sin(q1))  # the target projected on the clamped plane
@@ -168,23 +169,23 @@ class ArticulatedLeg:
             c3 = -1.0
         q3 = _acos(c3)
         if q3 < self._klo:
-            if q3 < klo_t:
+            if q3 < tol[2]:
                 ok = False
             q3 = self._klo
         elif q3 > self._khi:
-            if q3 > khi_t:
+            if q3 > tol[3]:
                 ok = False
             q3 = self._khi
         # Hip pitch: the direction to the foot plus the knee's angular offset.
         q2 = _atan2(z, u) + _atan2(self.tibia * _sin(q3), self.femur + self.tibia * _cos(q3))
-        if q2 > math.pi:
-            q2 -= 2 * math.pi
+        if q2 > _PI:
+            q2 -= _TWO_PI
         if q2 < self._hlo:
-            if q2 < hlo_t:
+            if q2 < tol[4]:
                 ok = False
             q2 = self._hlo
         elif q2 > self._hhi:
-            if q2 > hhi_t:
+            if q2 > tol[5]:
                 ok = False
             q2 = self._hhi
         return (q1, q2, q3), ok
