@@ -92,3 +92,32 @@ def test_advancing_a_node_that_is_not_raise_legs_names_it(sem):
         sem.step(s, Event.advance("move_body", (0,)))
     with pytest.raises(SemanticsError, match=r"^None is not a raise_legs behavior$"):
         sem.step(s, Event(EventKind.SET_GAIT, node=None, gait="wave"))
+
+
+def test_a_redundant_operator_toggle_says_what_the_operator_already_does(sem):
+    s = sem.initial(quiescent=True)
+    with pytest.raises(SemanticsError, match=r"^the operator already enables support$"):
+        sem.step(s, Event.operator("support", True))
+    off = sem.step(s, Event.operator("support", False))
+    with pytest.raises(SemanticsError, match=r"^the operator already disables support$"):
+        sem.step(off, Event.operator("support", False))
+
+
+def test_free_gait_never_lifts_the_leg_it_just_recovered(sem):
+    """raise_legs remembers the group it recovered: no advance candidate repeats one of its legs."""
+    s = sem.initial(gait="free", quiescent=True)
+    k = sem.index["raise_legs"]
+    advances = 0
+    for _ in range(600):
+        events = sem.enabled(s, environment=False)
+        adv = [ev for ev in events if ev.kind is EventKind.ADVANCE]
+        if adv:
+            last = set(s.mem[k].group)
+            assert last and all(not set(ev.group) & last for ev in adv)
+            assert len(adv) > 1  # the free gait has a choice
+            advances += 1
+            if advances == 3:
+                return
+        percepts = [ev for ev in events if ev.kind is EventKind.PERCEPT]
+        s = sem.step(s, (adv or percepts or events)[-1])
+    raise AssertionError("raise_legs never advanced")

@@ -200,14 +200,33 @@ def test_max_states_stops_at_exactly_the_cap(small, cap, expected):
 
 
 def test_deadlock_and_fifo_findings_are_the_first_ones_exactly():
-    """The first (shallowest) deadlock and FIFO overflow are kept, each with its text and location."""
+    """The first (shallowest) deadlock and FIFO overflow are kept, each with its text and location
+    (violated-4legs-819 deadlocks again deeper: at state 20, depth 6)."""
     stuck = explore(Model(hexnet.compile(hexnet.load(ROOT / "tests/corpus/check/violated-2legs-765/spec.yaml"))))
     assert stuck.states == 12
     assert stuck.findings["no-deadlock"] == Finding(
         "no-deadlock", "some step of the network or the robot is always possible", 8, 6,
         "nothing can happen but a bump or a slip: the network and the robot are stuck")
+    two = explore(Model(hexnet.compile(hexnet.load(ROOT / "tests/corpus/check/violated-4legs-819/spec.yaml"))))
+    assert two.states == 27 and (two.findings["no-deadlock"].state, two.findings["no-deadlock"].depth) == (19, 5)
     tiny = explore(Model(hexnet.compile(hexnet.load(ROOT / "tests/specs/mutants/tiny_fifo.yaml"))))
     assert tiny.states == 3777
     assert tiny.findings == {"bounded-fifo": Finding(
         "bounded-fifo", "free_leg[1] -> contact_leg[1] never holds more than 1 messages", 479, 24,
         "a send found the link's FIFO full", 1)}
+
+
+def test_a_memory_error_in_the_search_is_an_honest_partial_report(small, monkeypatch):
+    m = Model(small)
+    calls = itertools.count()
+    step = m.step
+
+    def failing_step(state, event):
+        if next(calls) == 40:
+            raise MemoryError
+        return step(state, event)
+
+    monkeypatch.setattr(m, "step", failing_step)
+    ex = explore(m)
+    assert (ex.complete, ex.stopped_by) == (False, "memory")
+    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (29, 40, 10, 7)
