@@ -43,6 +43,7 @@ CLEAR_HEIGHT = 0.01  # m above the terrain at which a lifting foot counts as cle
 RAISE_SPEED = 0.15  # m/s: how fast free_leg raises a bumped foot (the reflex)
 STALL_TICKS = 3  # ticks without body motion, while commanded, after which a stroke counts as blocked
 POSTURE_GAIN = 1.5  # 1/s: proportional gain of roll, pitch and clearance
+POSTURE_MAX_STEP = 0.003  # m per tick: the most a roll or pitch increment moves a foot's reference
 SEEK_STALL = 0.25  # a seeking foot that descends less than this share of its step has met the ground
 _STOPPED = math.inf  # the seek memory of a foot the ground has stopped
 ENVELOPE_SLACK = 0.005  # m: a stroke stops this far inside the stride envelope (the messages' latency)
@@ -178,6 +179,9 @@ class Executor:
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
         self._fronts_for: tuple = (None, self._fronts)  # (pitch, roll) -> levelled swing targets
         self._slopes_for: tuple = ((), (0.0, 0.0))  # (supporting feet's world positions, their plane's slopes)
+        # Lever arms of roll and pitch increments: the farthest foot's reach from the body's centre.
+        self._reach_x = max(abs(h[0]) for h in self._homes) + self.geometry.stride / 2 or 1.0
+        self._reach_y = max(abs(h[1]) for h in self._homes) or 1.0
         self._backs = tuple(h[0] - self.geometry.stride / 2 + ENVELOPE_SLACK for h in self._homes)
         self._plan_for(self.acts)
         # Events are immutable values: the ones the executor applies again and again are made once.
@@ -729,14 +733,24 @@ def _posture(ctx: _Ctx, k: int, axis: str) -> None:
         # Terrain-relative pitch: fit a plane to the supporting feet (paper, section 2.2).
         slope_x, _slope_y = ex._slopes([s.legs[leg].foot_world for leg in planted])
         err = s.body.pitch - (-math.atan(slope_x) + ex.param(k, "desired_pitch"))
-        step = gain * err  # (gain * err) * x is what gain * err * x computes: the same floats
+        step = _rate_limited(gain * err, ex._reach_x)
         for f in ctx.feet:
             f[2] -= step * f[0]
     else:
         err = s.body.roll - ex.param(k, "desired_roll")  # roll is levelled against gravity
-        step = gain * err
+        step = _rate_limited(gain * err, ex._reach_y)
         for f in ctx.feet:
             f[2] += step * f[1]
+
+
+def _rate_limited(step: float, arm: float) -> float:
+    """A tilt increment (rad) limited so no foot ``arm`` metres out moves more than POSTURE_MAX_STEP.
+
+    A larger rise of a planted foot's reference within one tick is a lift to the world (and to a
+    real leg), not a posture change.
+    """
+    bound = POSTURE_MAX_STEP / arm
+    return bound if step > bound else -bound if step < -bound else step
 
 
 def _plane_slopes(points) -> tuple[float, float]:

@@ -89,3 +89,15 @@ def test_the_saved_dropout_reproducer_walks_safely(capsys):
     rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
     assert "adjacent-never-both-free" not in capsys.readouterr().out
     assert rc == 0
+
+
+def test_the_saved_posture_step_reproducer_walks_safely(capsys):
+    """The reproducer of the campaign with seed 2 (example 586 of 1000) walks safely.
+
+    After a 10 cm crumble under leg 3 the pitch behavior, correcting 0.21 rad, raised the front
+    feet's references 7 mm in one tick: the world took it as lifting leg 0 beside the lost foothold,
+    and the body tipped. Roll and pitch increments now move no foot more than 3 mm a tick."""
+    saved = ROOT / "tests" / "specs" / "fuzz" / "hexapod_tips_posture_step.json"
+    rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
+    assert "tipped-over" not in capsys.readouterr().out
+    assert rc == 0

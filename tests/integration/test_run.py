@@ -128,6 +128,15 @@ def test_cli_terrain_writes_files(tmp_path, capsys):
     assert main(["terrain", "--size", "3by2", "--out", str(tmp_path)]) == 2
 
 
+@pytest.mark.parametrize("seed", [55, 61])
+def test_tripod_walks_rough_terrain(hexapod, seed):
+    """The tripod on rough ground (seeds on which it used to tip within two minutes) keeps its margin."""
+    result, _ = _walk(hexapod, "tripod", minutes=2.0, preset="rough", seed=seed)
+    m = result.metrics
+    assert not m["tipped_over"] and m["violations"] == [] and m["min_stability_margin_m"] > 0.01
+    assert m["distance_m"] > 1.5
+
+
 def test_twenty_minute_rough_wave_walk(hexapod):
     """A 20-minute blind wave walk over rough ground senses bumps, reacts within 0.5 s and never tips over."""
     result, _ = _walk(hexapod, "wave", minutes=20.0, preset="rough", seed=0)
