@@ -4,7 +4,10 @@ Usage: python bench/run.py [--minutes 30] [--terrain rough] [--gait wave] [--run
 Reports the process wall time, the simulated time, their ratio, and the executor versus
 world shares the run itself measures (metrics.json, under "timing"). On a machine shared with
 other work the wall time says more about the neighbours than about hexnet, so the process's CPU
-time (user + system, from getrusage) and the ratio it gives are reported beside it.
+time (user + system, from getrusage) and the ratio it gives are reported beside it, and
+``target.met_cpu`` says whether that ratio reaches the target. A run that exits with anything
+but 0 or 1 (findings) stops the benchmark with its stderr: it did not run, and timing it would
+report nonsense.
 """
 
 from __future__ import annotations
@@ -37,11 +40,17 @@ def main() -> int:
                    "--minutes", str(args.minutes), "--no-plots", "--out", out]
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
-            subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+            done = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=False)
             walls.append(time.perf_counter() - start)
+            # Exit 1 means findings (violations, a tip-over): still a run. Anything else did not run,
+            # and its metrics.json would be an earlier run's (a failed run once halved the median).
+            if done.returncode not in (0, 1):
+                print(f"bench/run.py: {' '.join(cmd)} exited {done.returncode}:\n{done.stderr}", file=sys.stderr)
+                return 2
+            os.replace(os.path.join(out, "metrics.json"), os.path.join(out, "metrics.read.json"))
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
             cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-            with open(os.path.join(out, "metrics.json"), encoding="utf-8") as fh:
+            with open(os.path.join(out, "metrics.read.json"), encoding="utf-8") as fh:
                 inner.append(json.load(fh))
     wall = statistics.median(walls)
     cpu = statistics.median(cpus)
@@ -55,7 +64,7 @@ def main() -> int:
                    "process_cpu_s_median": round(cpu, 3), "real_time_factor_cpu": round(sim_s / cpu, 1),
                    "us_per_tick": round(wall / last["ticks"] * 1e6, 1),
                    "executor_share": last["timing"]["executor_share"], "world_share": last["timing"]["world_share"]},
-        "target": {"real_time_factor": 500, "met": sim_s / wall >= 500},
+        "target": {"real_time_factor": 500, "met": sim_s / wall >= 500, "met_cpu": sim_s / cpu >= 500},
     }, indent=2, sort_keys=True))
     return 0
 
