@@ -177,12 +177,12 @@ def test_a_violation_of_the_initial_state_is_found_at_depth_zero():
 
 
 @pytest.mark.parametrize("timeout,expected", [
-    (0.5, (9, 8, 6, 2)), (1.5, (17, 18, 8, 5)), (2.5, (23, 29, 9, 6)), (3.5, (29, 40, 10, 7)),
+    (0.5, (9, 8, 6, 2)), (1.5, (17, 18, 8, 5)), (2.0, (17, 18, 8, 5)), (2.5, (23, 29, 9, 6)), (3.5, (29, 40, 10, 7)),
     (4.5, (33, 51, 11, 6)), (5.5, (37, 61, 12, 3)),
 ])
 def test_budgets_are_looked_at_every_16_expansions_or_transitions(small, monkeypatch, timeout, expected):
     """A clock that ticks once per reading: the n-th look at the budget sees n seconds gone, so the
-    search stops at exactly the look after ``timeout``, with exactly this partial coverage."""
+    search stops at exactly the first look at or after ``timeout``, with exactly this partial coverage."""
     import verify.search as search
 
     ticks = itertools.count()
