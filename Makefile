@@ -54,7 +54,8 @@ test: $(STAMP)
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests" >&2; exit 1; fi; exit $$rc
 	$(BIN)/python -m pytest -q -p no:cacheprovider examples/
 	@echo "make test: a bounded fault campaign (README, Property campaigns):"
-	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 100 --seed 0 --faults all --gaits wave,tetrapod,free --out $(OUT)/fuzz
+	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 100 --seed 0 --faults all --gaits wave,tetrapod,tripod,free \
+	    --clear-gaits tripod --out $(OUT)/fuzz
 
 bench: $(STAMP)
 	$(BIN)/python bench/lint.py
@@ -71,8 +72,9 @@ soak: $(STAMP)
 	    --first-violation --trace-out $(OUT)/delay1-cex.json > $(OUT)/delay1-cex.txt; test $$? -eq 1
 	$(BIN)/hexnet fuzz tests/specs/mutants/no_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
 	$(BIN)/hexnet fuzz tests/specs/mutants/late_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
-	@echo "make soak: 1000 walks with every fault (fails today: README, Property campaigns)"
-	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 1000 --seed 1 --faults all --gaits wave,tetrapod,free --out $(OUT)/fuzz
+	@echo "make soak: 1000 walks with every fault kind (README, Property campaigns: no violation expected)"
+	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 1000 --seed 1 --faults all --gaits wave,tetrapod,tripod,free \
+	    --clear-gaits tripod --out $(OUT)/fuzz
 
 # Not part of `make test`: hours on one busy core (docs/mutation.md). Results stay in mutants/ (`mutmut results`,
 # `mutmut show NAME`); a second run only tests mutants not yet tested or of functions changed since.

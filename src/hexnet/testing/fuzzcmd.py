@@ -52,7 +52,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                       help="world to walk in (default kinematic; sim2d is a slower physics world)")
     fuzz.add_argument("--gaits", metavar="LIST",
                       help="comma-separated gaits to start with and switch to (default: every gait of the spec "
-                           "and free); the shipped hexapod's tripod is for clear ground and tips on rocks")
+                           "and free); see --clear-gaits for gaits meant for clear ground")
     fuzz.add_argument("--clear-gaits", metavar="LIST", default="",
                       help="comma-separated gaits used only on terrain without rocks (flat, slope, step), as "
                            "the paper uses the tripod (default: none); e.g. --clear-gaits tripod")
