@@ -4,7 +4,9 @@ Every spec runs on both backends when spin and gcc are installed; SPIN's time is
 and search, and ``backends_agree`` says per spec whether every property's verdict is the same.
 
 Deterministic figures (states, transitions, depth, verdicts) are top-level; wall-clock figures and
-memory (which depend on the machine) are under each entry's ``timing`` key.
+memory (which depend on the machine) are under each entry's ``timing`` key. On a shared machine the wall
+clock mostly measures the neighbours: ``states_per_cpu_s`` divides by the CPU time of the search's own
+process instead (native: this process; SPIN: pan's, from the children's resource usage in verify.spin).
 """
 
 from __future__ import annotations
@@ -27,11 +29,23 @@ def run(path: str, backend: str) -> dict:
     graph = hexnet.compile(hexnet.load(path))
     if backend == "spin":
         return run_spin(path, graph)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     v = check(graph, Options(properties=SAFETY, budget=Budget(timeout=600)))
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     timing = {"seconds": round(wall, 3), "states_per_s": round(v.states / wall) if wall else None,
+              "cpu_seconds": round(cpu, 3), "states_per_cpu_s": round(v.states / cpu) if cpu else None,
               "stored_bytes_per_state": v.coverage.get("stored_bytes_per_state")}
+    symmetry = v.coverage.get("symmetry") or {}
+    if symmetry.get("used"):
+        # The states SPIN explores (it has no symmetry reduction): the same search without it, like for like.
+        from verify.model import Model
+        from verify.search import explore
+
+        c1 = time.process_time()
+        plain = explore(Model(graph, symmetry=False), Budget(timeout=600))
+        cpu1 = time.process_time() - c1
+        timing["without_symmetry"] = {"states": plain.states, "cpu_seconds": round(cpu1, 3),
+                                      "states_per_cpu_s": round(plain.states / cpu1) if cpu1 else None}
     if path.startswith("spec/"):  # peak memory needs tracemalloc, which slows the search: a second run
         traced = check(graph, Options(properties=SAFETY, budget=Budget(max_memory=8 * 10**9, timeout=600)))
         timing["peak_bytes_per_state"] = traced.coverage.get("bytes_per_state")
@@ -51,9 +65,10 @@ def run_spin(path: str, graph) -> dict:
 
     v = check_spin(graph, Options(properties=SAFETY, budget=Budget(timeout=600)))
     ph = v.phases  # type: ignore[attr-defined]
-    search = ph["search_s"]
+    search, search_cpu = ph["search_s"], ph.get("search_cpu_s")
     timing = {"seconds": round(v.seconds, 3), **ph,
               "states_per_s": round(v.states / search) if search else None,
+              "states_per_cpu_s": round(v.states / search_cpu) if search_cpu else None,
               "states_per_s_wall": round(v.states / v.seconds) if v.seconds else None}
     return {"spec": path, "backend": "spin", "verdict": v.verdict, "states": v.states,
             "transitions": v.transitions, "depth": v.depth,
@@ -77,8 +92,14 @@ def main() -> int:
         by_spec.setdefault(r["spec"], {})[r["backend"]] = r.get("properties")
     agreement = {spec: (b["native"] == b["spin"] and b["native"] is not None) for spec, b in by_spec.items()
                  if "spin" in b}
+    ratios = {}  # native states per CPU second over a tenth of SPIN's (the target: at least 1)
+    for spec in by_spec:
+        native = next((r for r in results if r["spec"] == spec and r["backend"] == "native" and "timing" in r), None)
+        spin = next((r for r in results if r["spec"] == spec and r["backend"] == "spin" and "timing" in r), None)
+        if native and spin and spin["timing"].get("states_per_cpu_s") and native["timing"].get("states_per_cpu_s"):
+            ratios[spec] = round(10 * native["timing"]["states_per_cpu_s"] / spin["timing"]["states_per_cpu_s"], 2)
     json.dump({"benchmark": "check", "properties": list(SAFETY), "results": results,
-               "backends_agree": agreement}, sys.stdout, indent=2)
+               "backends_agree": agreement, "native_over_tenth_of_spin_cpu": ratios}, sys.stdout, indent=2)
     sys.stdout.write("\n")
     return 0
 

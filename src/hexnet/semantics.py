@@ -292,8 +292,15 @@ class Semantics:
         ``remember_last``, default true) and so never chooses a leg of it next."""
         self._adjacent = tuple(graph.neighbours(leg) for leg in range(self.legs))
         self._acts_cache: dict[tuple[bool, ...], tuple[bool, ...]] = {}  # pure function of the registers
+        self._acts_by_id: dict[int, tuple[tuple[bool, ...], tuple[bool, ...]]] = {}  # the same, by identity
         self.acts_cache_limit = 200_000
         """Entries kept in the activation cache before it is cleared (a search trades speed for memory)."""
+        # Events are values: the ones enabled() offers are built once and shared.
+        self._deliveries = tuple(Event.deliver(e) for e in range(self.n_edges))
+        self._senses = tuple({p: Event.sense(p, leg) for p in Percept} for leg in range(self.legs))
+        self._strokes = {k: Event.sense(Percept.STROKE_DONE, node=self.node_ids[k]) for k in self.movers}
+        self._advances: dict[tuple[int, tuple[int, ...]], Event] = {}
+        self._leg_percepts: dict[tuple, tuple[Percept, ...]] = {}  # (up, down, phase, bump) -> percepts
 
     # -- states ------------------------------------------------------------------------------
     def initial(self, gait: str | None = None, quiescent: bool = False) -> NetState:
@@ -342,8 +349,12 @@ class Semantics:
     def activations(self, state: NetState) -> tuple[bool, ...]:
         """Whether each node (in ``graph.nodes`` order) is active in ``state``: the message rule, per node."""
         regs = state.regs
+        hit = self._acts_by_id.get(id(regs))  # successors share their parent's registers: identity first
+        if hit is not None and hit[0] is regs:
+            return hit[1]
         cached = self._acts_cache.get(regs)
         if cached is not None:
+            self._remember_acts(regs, cached)
             return cached
         if len(self._acts_cache) > self.acts_cache_limit:
             self._acts_cache.clear()
@@ -361,7 +372,13 @@ class Semantics:
                         break
             out.append(active)
         acts = self._acts_cache[regs] = tuple(out)
+        self._remember_acts(regs, acts)
         return acts
+
+    def _remember_acts(self, regs: tuple[bool, ...], acts: tuple[bool, ...]) -> None:
+        if len(self._acts_by_id) > 1024:
+            self._acts_by_id.clear()
+        self._acts_by_id[id(regs)] = (regs, acts)  # keeps regs alive, so its id is not reused meanwhile
 
     def active(self, state: NetState, node_id: str) -> bool:
         k = self.index[node_id]
@@ -396,26 +413,35 @@ class Semantics:
 
     # -- events ------------------------------------------------------------------------------
     def enabled(self, state: NetState, *, environment: bool = True, operator: bool = False,
-                gaits: Sequence[str] = ()) -> tuple[Event, ...]:
+                gaits: Sequence[str] = (), percepts: bool = True) -> tuple[Event, ...]:
         """Every event possible in ``state``, in a fixed order.
 
         ``environment`` includes slips, crumbling footholds and bumps; ``operator``
-        includes operator toggles; ``gaits`` lists gaits the operator may switch to.
+        includes operator toggles; ``gaits`` lists gaits the operator may switch to;
+        ``percepts=False`` leaves every percept out (for a caller that would discard them).
         """
-        events: list[Event] = []
         if self.mode is Mode.ASYNC:
-            events += [Event.deliver(e) for e in range(self.n_edges) if state.chans[e]]
+            deliveries = self._deliveries
+            events = [deliveries[e] for e, q in enumerate(state.chans) if q]
+        else:
+            events = []
         acts = self.activations(state)
-        for leg in range(self.legs):
-            for p in self.leg_percepts(state, acts, leg):
-                if environment or p not in ENVIRONMENT:
-                    events.append(Event.sense(p, leg))
-        for k in self.movers:
-            if acts[k] and not state.mem[k].moved:  # type: ignore[union-attr]
-                events.append(Event.sense(Percept.STROKE_DONE, node=self.node_ids[k]))
+        if percepts:
+            senses = self._senses
+            for leg in range(self.legs):
+                by_percept = senses[leg]
+                for p in self.leg_percepts(state, acts, leg):
+                    if environment or p not in ENVIRONMENT:
+                        events.append(by_percept[p])
+            for k in self.movers:
+                if acts[k] and not state.mem[k].moved:  # type: ignore[union-attr]
+                    events.append(self._strokes[k])
         for k in self.raisers:
             for group in self._advance_candidates(state, acts, k):
-                events.append(Event.advance(self.node_ids[k], group))
+                ev = self._advances.get((k, group))
+                if ev is None:
+                    ev = self._advances[(k, group)] = Event.advance(self.node_ids[k], group)
+                events.append(ev)
             for gait in gaits:
                 events.append(Event.set_gait(self.node_ids[k], gait))
         if operator:
@@ -425,9 +451,25 @@ class Semantics:
 
     def leg_percepts(self, state: NetState, acts: tuple[bool, ...], leg: int) -> list[Percept]:
         """The percepts possible on ``leg`` in ``state`` (``acts``: its activations)."""
-        up = any(acts[k] for k in self.up[leg])
-        down = any(acts[k] for k in self.down[leg])
-        phase = state.phase[leg]
+        up = False
+        for k in self.up[leg]:
+            if acts[k]:
+                up = True
+                break
+        down = False
+        for k in self.down[leg]:
+            if acts[k]:
+                down = True
+                break
+        key = (up, down, state.phase[leg], state.bump[leg])
+        found = self._leg_percepts.get(key)
+        if found is None:
+            found = self._leg_percepts[key] = tuple(self._percepts_of(*key))
+        return list(found)
+
+    @staticmethod
+    def _percepts_of(up: bool, down: bool, phase: Phase, bumped: bool) -> list[Percept]:
+        """The percepts possible on a leg in ``phase`` that free_leg drives (``up``) and contact_leg does (``down``)."""
         out: list[Percept] = []
         if up and not down and phase in (Phase.SUPPORT, Phase.LOWERING):
             out.append(Percept.LIFT)
@@ -439,14 +481,18 @@ class Semantics:
             out.append(Percept.TOUCHDOWN)
         if phase is Phase.SUPPORT and not up:
             out += [Percept.SLIP, Percept.CRUMBLE]
-        if up and phase is Phase.FREE and not state.bump[leg]:
+        if up and phase is Phase.FREE and not bumped:
             out.append(Percept.BUMP)
-        if up and state.bump[leg]:
+        if up and bumped:
             out.append(Percept.UNBUMP)
         return out
 
     def _signalled(self, state: NetState, k: int) -> bool:
-        return any(state.regs[e] for e in self.signals_in[k])
+        regs = state.regs
+        for e in self.signals_in[k]:
+            if regs[e]:
+                return True
+        return False
 
     def _advance_candidates(self, state: NetState, acts: tuple[bool, ...], k: int) -> list[tuple[int, ...]]:
         m = state.mem[k]
@@ -489,11 +535,15 @@ class Semantics:
             if self.mode is not Mode.ASYNC or not (0 <= e < self.n_edges) or not state.chans[e]:
                 raise SemanticsError(f"nothing to deliver on link #{e}")
             chans = list(state.chans)
-            head, chans[e] = chans[e][0], chans[e][1:]
-            regs = list(state.regs)
-            regs[e] = head
-            return self._settle(NetState(tuple(regs), state.out, tuple(chans), state.phase, state.bump, state.mem,
-                                        state.coalesced), before=state)
+            q = chans[e]
+            head, chans[e] = q[0], q[1:]
+            regs = state.regs
+            if regs[e] != head:
+                regs = list(regs)
+                regs[e] = head
+                regs = tuple(regs)
+            return self._settle_delivery(state, NetState(regs, state.out, tuple(chans), state.phase, state.bump,
+                                                         state.mem, state.coalesced), e)
         if kind is EventKind.PERCEPT:
             return self._settle(self._percept(state, event))
         if kind is EventKind.ADVANCE:
@@ -563,39 +613,56 @@ class Semantics:
 
     # -- settling: memories follow activations, senders send what changed --------------------
     def _normalize(self, state: NetState, acts: tuple[bool, ...]) -> NetState:
-        mem = list(state.mem)
-        changed = False
+        return self._normalized(state, acts)[0]
+
+    def _normalized(self, state: NetState, acts: tuple[bool, ...]) -> tuple[NetState, list[int]]:
+        """``state`` with every memory following the activations, and the nodes whose memory changed."""
+        mem = state.mem
+        touched: list[int] = []
+        new_mem: list | None = None
         for k in self.raisers:
-            m = mem[k]
-            assert isinstance(m, RaiseMemory)
             if not acts[k]:
                 continue
-            new = m
-            signalled = self._signalled(state, k)
+            m = new = mem[k]
+            assert isinstance(m, RaiseMemory)
             if new.stage is Stage.RAISE and new.group and all(state.phase[i] is Phase.FREE for i in new.group):
                 new = replace(new, stage=Stage.MOVE)
-            # Only a signal raised while the body moves counts: one seen disabled in stage MOVE
-            # and enabled again. A stale signal (a pulse still in flight from the previous
-            # cycle, say a late bump inhibit restarting move_body) must not end this step.
-            if new.stage is Stage.MOVE and not new.armed and not signalled:
-                new = replace(new, armed=True)
-            if new.stage is Stage.MOVE and new.armed and signalled:
-                new = replace(new, stage=Stage.LOWER, armed=False)
-            if new != m:
-                mem[k], changed = new, True
+            if new.stage is Stage.MOVE:
+                # Only a signal raised while the body moves counts: one seen disabled in stage MOVE
+                # and enabled again. A stale signal (a pulse still in flight from the previous
+                # cycle, say a late bump inhibit restarting move_body) must not end this step.
+                signalled = self._signalled(state, k)
+                if not new.armed and not signalled:
+                    new = replace(new, armed=True)
+                if new.armed and signalled:
+                    new = replace(new, stage=Stage.LOWER, armed=False)
+            if new is not m:  # each rule above changes a field: a new memory differs from the old one
+                if new_mem is None:
+                    new_mem = list(mem)
+                new_mem[k] = new
+                touched.append(k)
         for k in self.movers:
             if not acts[k] and mem[k].moved:  # type: ignore[union-attr]
-                mem[k], changed = MoveBodyMemory(False), True
+                if new_mem is None:
+                    new_mem = list(mem)
+                new_mem[k] = MoveBodyMemory(False)
+                touched.append(k)
         for k in self.lowerers:
             low = mem[k].lowering  # type: ignore[union-attr]
             if acts[k] and low is None:
-                mem[k] = LowerMemory(tuple(i for i in range(self.legs) if state.phase[i] is not Phase.SUPPORT))
-                changed = True
+                if new_mem is None:
+                    new_mem = list(mem)
+                new_mem[k] = LowerMemory(tuple(i for i in range(self.legs) if state.phase[i] is not Phase.SUPPORT))
+                touched.append(k)
             elif not acts[k] and low is not None:
-                mem[k], changed = LowerMemory(None), True
-        if not changed:
-            return state
-        return NetState(state.regs, state.out, state.chans, state.phase, state.bump, tuple(mem), state.coalesced)
+                if new_mem is None:
+                    new_mem = list(mem)
+                new_mem[k] = LowerMemory(None)
+                touched.append(k)
+        if new_mem is None:
+            return state, touched
+        return (NetState(state.regs, state.out, state.chans, state.phase, state.bump, tuple(new_mem),
+                         state.coalesced), touched)
 
     def _desired_of(self, state: NetState, acts: tuple[bool, ...], senders: Iterable[int]) -> tuple[bool, ...]:
         """``desired`` recomputed for the out-links of ``senders`` only; the rest keep what was sent.
@@ -638,6 +705,71 @@ class Semantics:
             else:
                 chans[e] = q + (want[e],)
         return NetState(state.regs, want, tuple(chans), state.phase, state.bump, state.mem, coalesced)
+
+    def _settle_delivery(self, before: NetState, state: NetState, e: int) -> NetState:
+        """``_settle(state, before)`` after the delivery on link ``e`` (async): only its receiver's activation
+        can change, and the memories; only the nodes whose activation or memory changed can want new values."""
+        acts = self.activations(before)
+        d = self.dst[e]
+        changed = False
+        if state.regs is not before.regs:
+            now = self._active_in(state.regs, d)
+            if now != acts[d]:  # the one activation a delivery can change
+                acts = acts[:d] + (now,) + acts[d + 1:]
+                changed = True
+            self._remember_acts(state.regs, acts)
+        normal, senders = self._normalized(state, acts)
+        if changed and d not in senders:
+            senders.append(d)
+        if not senders:
+            return normal
+        out = normal.out
+        changes: list[tuple[int, bool]] = []
+        conditions = self.conditions
+        for k in senders:
+            if not acts[k]:
+                for x in self.out_edges[k]:
+                    if out[x]:
+                        changes.append((x, False))
+                continue
+            v = None
+            for x in self.out_edges[k]:
+                cond = conditions[x]
+                if cond is None:
+                    want = True
+                else:
+                    if v is None:
+                        v = _View(self, normal, k, acts)
+                    want = bool(cond(v))
+                if want != out[x]:
+                    changes.append((x, want))
+        if not changes:
+            return normal
+        new_out, chans = list(out), list(normal.chans)
+        coalesced = normal.coalesced
+        cap = self.capacity
+        for x, want in changes:
+            new_out[x] = want
+            q = chans[x]
+            if len(q) >= cap:  # a full FIFO: the undelivered opposite message is cancelled, as in _send
+                chans[x] = q[:-1]
+                coalesced = True
+            else:
+                chans[x] = q + (want,)
+        return NetState(normal.regs, tuple(new_out), tuple(chans), normal.phase, normal.bump, normal.mem, coalesced)
+
+    def _active_in(self, regs: tuple[bool, ...], k: int) -> bool:
+        """The message rule for node ``k`` on the registers ``regs``."""
+        ex, inh = self._rule[k]
+        for e in ex:
+            if regs[e]:
+                break
+        else:
+            return False
+        for e in inh:
+            if regs[e]:
+                return False
+        return True
 
     def _settle(self, state: NetState, before: NetState | None = None) -> NetState:
         if self.mode is Mode.ASYNC:

@@ -90,7 +90,10 @@ class Verdict:
 
 def property_names(graph: NetGraph) -> dict[str, str]:
     """Every property ``check`` knows for ``graph``: the invariants (spec's and built-in) and the built-ins."""
-    model_invs = Model(graph, symmetry=False).inv.declared
+    from hexnet.invariants import Invariants
+    from hexnet.semantics import Semantics
+
+    model_invs = Invariants(Semantics(graph)).declared  # what a Model's would be, without building one
     out = {i.name: (i.doc or "") for i in model_invs}
     out.update(BUILTIN_PROPERTIES)
     return out
@@ -116,6 +119,14 @@ def _path(model: Model, ex: Exploration, state: int, extra: int = -1) -> list[Ev
 
 def check(graph: NetGraph, options: Options = Options()) -> Verdict:
     """Check ``graph``'s properties; safety and deadlock in one breadth-first search."""
+    try:
+        return _check(graph, options)
+    except MemoryError:
+        pass  # leaving this block frees the frames the error held (the model, the search), so a
+    raise MemoryError("the checker ran out of memory")  # fresh error can still be reported
+
+
+def _check(graph: NetGraph, options: Options) -> Verdict:
     known = property_names(graph)
     wanted = list(options.properties) or list(known)
     unknown = [p for p in wanted if p not in known]

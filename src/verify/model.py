@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import marshal
 import operator
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from hashlib import blake2b
 from typing import Iterable, Sequence
 
@@ -126,6 +126,10 @@ class Model:
         self._verdicts: dict[tuple, list] = {}
         self._mem_by_id: dict[int, tuple[tuple, int]] = {}
         self._chan_code, self._chans = _chan_codes(sem.capacity)
+        n_edges = sem.n_edges
+        where = {e: n_edges + idx for idx, e in enumerate(relevant)}
+        # (all links' base values + the relevant ones decoded) -> every link's value, in one C call
+        self._scatter = _picker(tuple(where.get(e, e) for e in range(n_edges)))
         self.sem.acts_cache_limit = 4096  # stored states, not cached activations, should own the memory
         self._base = self.initial().net  # sliced registers keep their initial values throughout
         self.symmetry = None
@@ -179,7 +183,8 @@ class Model:
         else:
             aged_out = self._aging and any(a and a[0] >= self.max_delay for a in state.ages)
         acts = None
-        for ev in sem.enabled(net, environment=env.bumps or env.slips, gaits=self.gaits):
+        # Percepts that would overtake a message in flight are not explored: they are not even asked for.
+        for ev in sem.enabled(net, environment=env.bumps or env.slips, gaits=self.gaits, percepts=not aged_out):
             if ev.kind is EventKind.DELIVER:
                 if ev.edge in self._relevant_set:
                     out.append(ev)
@@ -244,7 +249,7 @@ class Model:
             for e in self._tracked:
                 if len(net.chans[e]) - (e == popped) >= self.sem.capacity and new.out[e] != net.out[e]:
                     overflow.append(e)
-            new = replace(new, coalesced=False)
+            new = NetState(new.regs, new.out, new.chans, new.phase, new.bump, new.mem, False)
         ages = self._age(state, new, event) if self._aging else ()
         return self._project(ModelState(new, ages)), overflow
 
@@ -272,7 +277,8 @@ class Model:
         chans = list(net.chans)
         for e in self.sliced_edges:
             chans[e] = ()
-        return ModelState(replace(net, chans=tuple(chans)), state.ages)
+        return ModelState(NetState(net.regs, net.out, tuple(chans), net.phase, net.bump, net.mem, net.coalesced),
+                          state.ages)
 
     def successors(self, state: ModelState) -> Iterable[tuple[Event, ModelState, list[int]]]:
         for ev in self.events(state):
@@ -294,11 +300,20 @@ class Model:
         if self._chan_code is None:  # FIFOs too long for one byte each
             return head + marshal.dumps((self._pick(net.regs), self._pick(net.out), self._pick(net.chans),
                                          state.ages), 2)
-        raw = (head + bytes(self._pick(net.regs)) + bytes(self._pick(net.out))
-               + bytes(map(self._chan_code.__getitem__, self._pick(net.chans))))
+        pick = self._pick
+        raw = (head + bytes(pick(net.regs)) + bytes(pick(net.out))
+               + bytes(map(self._chan_code.__getitem__, pick(net.chans))))
         if state.ages:  # each FIFO's ages, as many as it holds messages (at most max_delay <= 64)
             raw += bytes(a for ages in state.ages for a in ages)
         return raw
+
+    def drop_caches(self) -> None:
+        """Forget what activations and invariant verdicts remembered (all recomputable): after a search, so
+        its report has the memory back. The table of memories stays: encodings index it."""
+        self._mem_by_id.clear()
+        self._verdicts.clear()
+        self.sem._acts_cache.clear()
+        self.sem._acts_by_id.clear()
 
     def _mem_index(self, mem: tuple) -> int:
         """The number of a memory tuple in the table; by identity first (hashing memories is slow)."""
@@ -316,6 +331,20 @@ class Model:
 
     def decode(self, raw: bytes) -> ModelState:
         """The state :meth:`encode` wrote ``raw`` for."""
+        if self._chan_code is None or self._aging:
+            return self._decode(raw)
+        legs = self.sem.legs
+        at = 2 * legs + 4
+        n = len(self.relevant_edges)
+        base, scatter, chan_of = self._base, self._scatter, self._chans.__getitem__
+        # every link's value at once: the base values, the relevant ones replaced by the decoded bytes
+        return ModelState(NetState(scatter(base.regs + tuple(map(_ONE, raw[at:at + n]))),
+                                   scatter(base.out + tuple(map(_ONE, raw[at + n:at + 2 * n]))),
+                                   scatter(base.chans + tuple(map(chan_of, raw[at + 2 * n:at + 3 * n]))),
+                                   tuple(map(_PHASES.__getitem__, raw[:legs])), tuple(map(_ONE, raw[legs:2 * legs])),
+                                   self._mems[int.from_bytes(raw[2 * legs:at], "little")]))
+
+    def _decode(self, raw: bytes) -> ModelState:
         legs = self.sem.legs
         phase = tuple(_PHASES[c] for c in raw[:legs])
         bump = tuple(c == 1 for c in raw[legs:2 * legs])
@@ -407,6 +436,7 @@ def digest(raw: bytes) -> bytes:
 
 
 _PHASES = tuple(Phase)
+_ONE = (1).__eq__  # a byte: 1 is True, 0 False
 _PHASE_CODE = {p: k for k, p in enumerate(_PHASES)}
 
 

@@ -93,7 +93,13 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
     s0 = model.initial()
     raw0 = model.encode(s0)
     # Liveness follows one leg, which a leg permutation moves: it needs the unreduced graph.
-    orbit = model.orbit if model.symmetry is not None and not keep_graph else (lambda state, raw: raw)
+    symmetric = model.symmetry is not None and bool(model.symmetry.group) and not keep_graph
+    orbit = model.orbit if symmetric else (lambda state, raw: raw)
+    # With symmetry, a state's key (its least image) costs more than the state: an encoding met again (the
+    # same state by another interleaving, at this depth or the next) is known not to be new without it.
+    # Only encodings of the last two depths are kept, so this costs memory of the order of the frontier.
+    met: set[bytes] | None = set() if symmetric else None
+    met_before: set[bytes] = set()
     # A set of digests when only reachability matters; a digest -> index map when the graph is kept.
     index: dict[bytes, int] | None = {digest(raw0): 0} if keep_graph else None
     seen: set[bytes] | dict[bytes, int] = index if index is not None else {digest(orbit(s0, raw0))}
@@ -118,6 +124,8 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
                 out.frontier = len(frontier)  # the states at the depth limit, not expanded
                 break
             nxt, pos = [], 0
+            if met is not None:
+                met_before, met = met, set()
             for pos, (i, raw) in enumerate(frontier):
                 s = model.decode(raw)
                 counter += 1
@@ -147,6 +155,10 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
                     if response_movers and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
                         _bump_response(model, out, response_movers, i, depth, n, ev, t)
                     traw = model.encode(t)
+                    if met is not None:
+                        if traw in met or traw in met_before:
+                            continue  # met before: its key is stored already
+                        met.add(traw)
                     k = digest(orbit(t, traw))
                     if index is not None:
                         j = index.get(k, -1)
@@ -180,6 +192,8 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
     except MemoryError:
         out.complete, out.stopped_by = False, "memory"
         out.frontier = len(frontier) - pos + len(nxt)  # as for a budget: the states left unexpanded
+    met = met_before = None  # type: ignore[assignment]
+    model.drop_caches()  # the report (stability, counterexamples) gets their memory back
     out.states = len(seen)
     out.index = index
     if seen:  # what the visited states cost: the table, one digest each, and the parent/event arrays

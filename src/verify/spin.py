@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import re
+import resource
 import shutil
 import subprocess
 import tempfile
@@ -72,7 +73,8 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     # verify.check.property_names, from the export's model (building another Model would search automorphisms)
     known = {i.name: (i.doc or "") for i in pm.model.inv.declared}
     known.update(BUILTIN_PROPERTIES)
-    phases = {"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "replay_s": 0.0}
+    phases = {"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "search_cpu_s": 0.0,
+              "replay_s": 0.0}
     budget = options.budget
     deadline = None if budget.timeout is None else t0 + budget.timeout
     depth_limit = budget.max_depth if budget.max_depth is not None else DEFAULT_DEPTH
@@ -100,10 +102,13 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
                 raise UsageError(f"gcc could not compile SPIN's verifier: {r.stderr.strip()[:2000]}")
             phases["compile_s"] = time.perf_counter() - t
             t = time.perf_counter()
+            used = resource.getrusage(resource.RUSAGE_CHILDREN)
             try:
                 r = _run(["./pan", *pan_flags], tmp, deadline)
             finally:
                 phases["search_s"] = time.perf_counter() - t
+                done = resource.getrusage(resource.RUSAGE_CHILDREN)  # pan's own CPU time, whatever the load
+                phases["search_cpu_s"] = (done.ru_utime + done.ru_stime) - (used.ru_utime + used.ru_stime)
             out = r.stdout + r.stderr
             stats = _stats(out)
             if "max search depth too small" in out:

@@ -22,7 +22,7 @@ from __future__ import annotations
 import ast
 import itertools
 import re
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from hexnet.semantics import LowerMemory, NetState, RaiseMemory, Stage
 from hexnet.vocabulary import FREE_GAIT, Phase
@@ -94,8 +94,9 @@ def automorphisms(model) -> SymmetryReport:
     sem = model.sem
     adjacency = {frozenset((i, j)) for i in range(sem.legs) for j in sem._adjacent[i]}
     found, rejected = [], []
+    cache = _Cache(model)
     for perm in _candidates(sem.legs, adjacency):
-        auto, reason = _verify(model, perm)
+        auto, reason = _verify(model, perm, cache)
         if auto is None:
             rejected.append((perm, reason))
         else:
@@ -103,8 +104,35 @@ def automorphisms(model) -> SymmetryReport:
     return SymmetryReport(tuple(found), tuple(rejected))
 
 
-def _verify(model, perm: tuple[int, ...]) -> tuple[Automorphism | None, str]:
+class _Cache:
+    """What the candidate permutations of one model share: normal forms and raise_legs' choices."""
+
+    def __init__(self, model):
+        self.forms: dict[str, str | None] = {}
+        self.choices: dict[tuple, frozenset] = {}
+        graph = model.graph
+        free: dict[tuple, list[int]] = {}
+        for e in graph.edges:
+            free.setdefault((e.src, e.dst, e.kind, self.canonical(e.when)), []).append(e.index)
+        self.links = free  # the links by (sender, receiver, kind, normal form of the condition)
+        self.texts = {(c.name, c.never, self.canonical(c.text)) for c in model.inv.compiled}
+
+    def canonical(self, text: str | None, perm: tuple[int, ...] | None = None) -> str | None:
+        """:func:`canonical`, remembered by the renamed text."""
+        if text is None:
+            return None
+        if perm is not None:
+            text = rename(text, perm)
+        form = self.forms.get(text)
+        if form is None:
+            form = self.forms[text] = canonical(text)
+        return form
+
+
+def _verify(model, perm: tuple[int, ...], cache: _Cache | None = None) -> tuple[Automorphism | None, str]:
     sem, graph = model.sem, model.graph
+    if cache is None:
+        cache = _Cache(model)
     for gait in graph.gaits:
         mapped = tuple(tuple(sorted(perm[i] for i in g)) for g in gait.groups)
         original = tuple(tuple(sorted(g)) for g in gait.groups)
@@ -117,20 +145,18 @@ def _verify(model, perm: tuple[int, ...]) -> tuple[Automorphism | None, str]:
         if k is None or sem.kinds[k] != node.kind:
             return None, f"{node.id} has no counterpart {target}"
         nodes.append(k)
-    free: dict[tuple, list[int]] = {}
-    for e in graph.edges:
-        free.setdefault((e.src, e.dst, e.kind, canonical(e.when)), []).append(e.index)
+    free = {key: list(pool) for key, pool in cache.links.items()}
     edges = []
     for e in graph.edges:
         want = (sem.node_ids[nodes[sem.index[e.src]]], sem.node_ids[nodes[sem.index[e.dst]]], e.kind,
-                canonical(e.when, perm))
+                cache.canonical(e.when, perm))
         pool = free.get(want)
         if not pool:
             return None, f"link {e.src} -> {e.dst} ({e.when or 'always'}) has no counterpart"
         edges.append(pool.pop(0))
-    texts = {(c.name, c.never, canonical(c.text)) for c in model.inv.compiled}
+    texts = cache.texts
     for c in model.inv.compiled:
-        if (c.name, c.never, canonical(c.text, perm)) not in texts:
+        if (c.name, c.never, cache.canonical(c.text, perm)) not in texts:
             return None, f"invariant {c.name} instance {c.text!r} has no counterpart"
     for mask in range(1 << sem.legs):
         support = tuple(i for i in range(sem.legs) if mask >> i & 1)
@@ -139,13 +165,18 @@ def _verify(model, perm: tuple[int, ...]) -> tuple[Automorphism | None, str]:
         if not (a == b or abs(a - b) <= 1e-9):
             return None, f"support {list(support)} has margin {a:.4f} m, its image {b:.4f} m"
     auto = Automorphism(perm, tuple(nodes), tuple(edges))
-    reason = _check_choices(model, auto)
+    reason = _check_choices(model, auto, cache.choices)
     return (None, reason) if reason else (auto, "")
 
 
-def _check_choices(model, auto: Automorphism) -> str:
-    """raise_legs' next-group choice commutes with the permutation in every situation it can meet."""
+def _check_choices(model, auto: Automorphism, choices: dict | None = None) -> str:
+    """raise_legs' next-group choice commutes with the permutation in every situation it can meet.
+
+    ``choices`` remembers the choice per (raise_legs, memory, phases) across permutations: it reads
+    nothing else of the state (the raise_legs' activation is set, the other memories are the start's).
+    """
     sem = model.sem
+    choices = {} if choices is None else choices
     gaits = [g.name for g in model.graph.gaits] + [FREE_GAIT]
     base = model.initial().net
     base_image = apply_net(model, auto, base)
@@ -163,10 +194,17 @@ def _check_choices(model, auto: Automorphism) -> str:
                 phase_image = [Phase.SUPPORT] * sem.legs
                 for i, t in enumerate(auto.legs):
                     phase_image[t] = phase[i]
-                state = _with(base, k, m, phase)
-                image = _with(base_image, auto.nodes[k], m_image, tuple(phase_image))
-                want = {_group(model, auto, g) for g in sem._advance_candidates(state, acts_t, k)}
-                got = set(sem._advance_candidates(image, acts_t, auto.nodes[k]))
+                phase_image = tuple(phase_image)
+                key = (k, m, phase)
+                mine = choices.get(key)
+                if mine is None:
+                    mine = choices[key] = frozenset(sem._advance_candidates(_with(base, k, m, phase), acts_t, k))
+                key = (auto.nodes[k], m_image, phase_image)
+                got = choices.get(key)
+                if got is None:
+                    got = choices[key] = frozenset(sem._advance_candidates(
+                        _with(base_image, auto.nodes[k], m_image, phase_image), acts_t, auto.nodes[k]))
+                want = {_group(model, auto, g) for g in mine}
                 if want != got:
                     return (f"raise_legs' next group from {list(group)} in gait {pending or gait} "
                             "is not mapped onto the choice in the mirrored situation")
@@ -176,7 +214,7 @@ def _check_choices(model, auto: Automorphism) -> str:
 def _with(net: NetState, k: int, m, phase) -> NetState:
     mem = list(net.mem)
     mem[k] = m
-    return replace(net, mem=tuple(mem), phase=phase)
+    return NetState(net.regs, net.out, net.chans, phase, net.bump, tuple(mem), net.coalesced)
 
 
 def _group(model, auto: Automorphism, group: tuple[int, ...]) -> tuple[int, ...]:
