@@ -45,6 +45,7 @@ STALL_TICKS = 3  # ticks without body motion, while commanded, after which a str
 POSTURE_GAIN = 1.5  # 1/s: proportional gain of roll, pitch and clearance
 POSTURE_MAX_STEP = 0.003  # m per tick: the most a roll or pitch increment moves a foot's reference
 SEEK_STALL = 0.25  # a seeking foot that descends less than this share of its step has met the ground
+SEEK_STALL_TICKS = 2  # ticks in a row a seeking foot must not descend to count as stopped
 _STOPPED = math.inf  # the seek memory of a foot the ground has stopped
 ENVELOPE_SLACK = 0.005  # m: a stroke stops this far inside the stride envelope (the messages' latency)
 STEP_MEMO = 50_000  # transitions remembered (then forgotten all at once)
@@ -142,6 +143,7 @@ class Executor:
         self._lost = [False] * graph.legs
         self.recovered_unsensed = 0
         self._seek_z: list[float | None] = [None] * graph.legs  # a seeking foot's height a tick ago
+        self._seek_stalls = [0] * graph.legs  # ticks in a row it did not descend
         self._pending: list[int] = []
         self._note_sends(None)
         sensors = world.sense()
@@ -635,26 +637,34 @@ def _contact(ctx: _Ctx, k: int) -> None:
     leg = ex._legs_of[k]
     if ex._ups[leg]:
         ex._seek_z[leg] = None
+        ex._seek_stalls[leg] = 0
         return  # free_leg drives this leg; contact_leg yields (they are exclusive, paper Fig. 3)
     L = ctx.sensors.legs[leg]
     if not L.contact:
-        # Move down until contact is restored. A foot that did not descend over the last tick
-        # (its height from the joint encoders and the body's pose) has been stopped by the ground:
-        # it is held where it is rather than driven on into the ground, which with a failed
-        # contact sensor would lift the body off its other feet.
+        # Move down until contact is restored. A foot that did not descend over the last
+        # SEEK_STALL_TICKS ticks (its height from the joint encoders and the body's pose) has been
+        # stopped by the ground: it is held where it is rather than driven on into the ground,
+        # which with a failed contact sensor would lift the body off its other feet. (One tick
+        # is not enough: a physical leg may lag its reference by a tick.)
         step = ex.param(k, "seek_speed") * 4 * ctx.dt
         z = L.foot_world[2]
         last = ex._seek_z[leg]
         foot = ctx.feet[leg]
-        if last is not None and (last is _STOPPED or (z > last - SEEK_STALL * step and not L.at_limit)):
+        if last is _STOPPED:
+            foot[2] = L.foot[2]  # until the contact sensor agrees, or the leg lifts
+            return
+        stalled = last is not None and z > last - SEEK_STALL * step and not L.at_limit
+        ex._seek_stalls[leg] = ex._seek_stalls[leg] + 1 if stalled else 0
+        if ex._seek_stalls[leg] >= SEEK_STALL_TICKS:
             foot[2] = L.foot[2]
-            ex._seek_z[leg] = _STOPPED  # until the contact sensor agrees, or the leg lifts
+            ex._seek_z[leg] = _STOPPED
         else:
             # From where the foot is: a reference left out of reach above it would not move it.
             foot[2] = min(foot[2], L.foot[2]) - step
             ex._seek_z[leg] = z
         return
     ex._seek_z[leg] = None
+    ex._seek_stalls[leg] = 0
     # Track where the planted foot really is, so posture increments act on a consistent stance
     # (a reference left below the surface would let the others' fit leave this foot hanging).
     ctx.feet[leg][2] = L.foot[2]
