@@ -163,32 +163,28 @@ def cmd_fuzz(args) -> int:
     return EXIT_FINDINGS
 
 
-def _strategy(graph, args, kinds):
-    """The scenario strategy for ``--gaits`` and ``--terrains``, checked against the spec."""
+def _listed(text: str, known, what: str, choices: str, where: str = "") -> tuple[str, ...]:
+    """The names of a comma-separated option value; a usage error for an unknown one or none at all."""
     from hexnet.errors import UsageError
+
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    bad = [n for n in names if n not in known]
+    if bad or not names:
+        raise UsageError(f"unknown {what} {', '.join(map(repr, bad)) or repr(text)}{where}; {choices}")
+    return names
+
+
+def _strategy(graph, args, kinds):
+    """The scenario strategy for ``--gaits``, ``--clear-gaits`` and ``--terrains``, checked against the spec."""
     from hexnet.terrain import PRESETS
     from hexnet.testing.strategies import scenarios
 
-    gaits = None
-    if args.gaits:
-        gaits = tuple(g.strip() for g in args.gaits.split(",") if g.strip())
-        known = {g.name for g in graph.gaits} | {"free"}
-        bad = [g for g in gaits if g not in known]
-        if bad or not gaits:
-            raise UsageError(f"unknown gait {', '.join(map(repr, bad)) or repr(args.gaits)}; "
-                             f"this spec declares: {', '.join(sorted(known))}")
-    clear = tuple(g.strip() for g in args.clear_gaits.split(",") if g.strip())
     known = {g.name for g in graph.gaits} | {"free"}
-    if any(g not in known for g in clear):
-        raise UsageError(f"unknown gait {', '.join(repr(g) for g in clear if g not in known)} in --clear-gaits; "
-                         f"this spec declares: {', '.join(sorted(known))}")
-    presets = None
-    if args.terrains:
-        presets = tuple(t.strip() for t in args.terrains.split(",") if t.strip())
-        bad = [t for t in presets if t not in PRESETS]
-        if bad or not presets:
-            raise UsageError(f"unknown terrain preset {', '.join(map(repr, bad)) or repr(args.terrains)}; "
-                             f"choose from {', '.join(PRESETS)}")
+    declared = f"this spec declares: {', '.join(sorted(known))}"
+    gaits = _listed(args.gaits, known, "gait", declared) if args.gaits else None
+    clear = _listed(args.clear_gaits, known, "gait", declared, " in --clear-gaits") if args.clear_gaits else ()
+    presets = _listed(args.terrains, PRESETS, "terrain preset", f"choose from {', '.join(PRESETS)}") \
+        if args.terrains else None
     if args.world == "sim2d":
         from hexnet.run import make_world
         from hexnet.terrain import make_terrain
