@@ -191,7 +191,7 @@ class Executor:
         self._senses: dict[tuple[Percept, int], Event] = {}
         self._steps: dict[tuple[NetState, Event], NetState] = {}  # memo of the semantics' step
         self._by_id: dict[int, tuple[NetState, dict]] = {}  # the same memo by identity (see _successor)
-        self._blocked_for: tuple = (None, None, [])  # (sensors, phases, blocked legs) last computed
+        self._blocked_for: tuple = (None, None, ([], [], []))  # (sensors, phases, _limits) last computed
         self._verdicts: dict[NetState, list[Violation]] = {}  # memo of the invariants' violations
         self._verdicts_by_id: dict[int, tuple[NetState, list[Violation]]] = {}
 
@@ -456,8 +456,8 @@ class Executor:
         # (a full stride per tripod step leaves no stability margin on rough ground).
         return self.geometry.stride / max(1, groups)
 
-    def _blocked(self, s: Sensors) -> list[int]:
-        """Supporting legs at the end of their reach or of the stride: the body must not advance on them.
+    def _limits(self, s: Sensors) -> tuple[list[int], list[int], list[int]]:
+        """Supporting legs at their reach, those at the back of the stride, and both together.
 
         The stride envelope (each supporting foot within half a stride of its nominal place,
         horizontally) is what the checker proves the CoG margin over; a stroke ends at its back
@@ -467,15 +467,24 @@ class Executor:
         if self._blocked_for[0] is s and self._blocked_for[1] is phase:
             return self._blocked_for[2]
         bx, backs = s.body.position[0], self._backs
-        blocked = [leg for leg, L in enumerate(s.legs)
-                   if phase[leg] is Phase.SUPPORT and (L.at_limit or L.foot_world[0] - bx <= backs[leg])]
-        self._blocked_for = (s, phase, blocked)
-        return blocked
+        reach, behind, either = [], [], []
+        for leg, L in enumerate(s.legs):
+            if phase[leg] is not Phase.SUPPORT:
+                continue
+            at_reach, at_back = L.at_limit, L.foot_world[0] - bx <= backs[leg]
+            if at_reach:
+                reach.append(leg)
+            if at_back:
+                behind.append(leg)
+            if at_reach or at_back:
+                either.append(leg)
+        limits = (reach, behind, either)
+        self._blocked_for = (s, phase, limits)
+        return limits
 
-    def _behind(self, s: Sensors) -> bool:
-        """Whether a supporting foot has reached the back edge of the stride envelope."""
-        phase, bx, backs = self.state.phase, s.body.position[0], self._backs
-        return any(phase[leg] is Phase.SUPPORT and L.foot_world[0] - bx <= backs[leg] for leg, L in enumerate(s.legs))
+    def _blocked(self, s: Sensors) -> list[int]:
+        """Supporting legs at the end of their reach or of the stride: the body must not advance on them."""
+        return self._limits(s)[2]
 
     def _stroke_done(self, k: int, s: Sensors) -> bool:
         moved = s.body.position[0] - self.move_start_x
@@ -529,8 +538,7 @@ class Executor:
         Only the reach counts here (paper, section 3.2): a foot at the back of its stride ends
         strokes early until its gait steps it, which it does within one cycle.
         """
-        phase = self.state.phase
-        blocked = [leg for leg, L in enumerate(s.legs) if L.at_limit and phase[leg] is Phase.SUPPORT]
+        blocked = self._limits(s)[0]
         for k in self.sem.raisers:
             m = self.state.mem[k]
             assert isinstance(m, RaiseMemory)
@@ -703,7 +711,7 @@ def _move_body(ctx: _Ctx, k: int) -> None:
     ex = ctx.ex
     # A supporting foot at the back of the stride envelope must not be pushed further: the body
     # waits for the step that frees it. (At its reach the world itself refuses to move the body.)
-    ctx.body_speed = 0.0 if ex._behind(ctx.sensors) else ex.param(k, "body_speed")
+    ctx.body_speed = 0.0 if ex._limits(ctx.sensors)[1] else ex.param(k, "body_speed")
 
 
 @action("move_legs")
