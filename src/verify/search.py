@@ -8,6 +8,7 @@ states. Counterexamples are rebuilt by replaying the parent chain's events.
 
 from __future__ import annotations
 
+import gc
 import sys
 import time
 import tracemalloc
@@ -84,6 +85,19 @@ def event_class(ev: Event) -> tuple:
 def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False,
             response_movers: tuple[int, ...] = (), stop_on_finding: bool = False) -> Exploration:
     """Explore every reachable state, checking safety, deadlock and FIFO bounds on the way."""
+    # The cyclic garbage collector is paused while searching: states, encodings and the frontier make
+    # no cycles, but a full collection over them stalls the search for tens of ms, past a --timeout.
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _explore(model, budget, keep_graph, response_movers, stop_on_finding)
+    finally:
+        if collecting:
+            gc.enable()
+
+
+def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tuple[int, ...],
+             stop_on_finding: bool) -> Exploration:
     out = Exploration()
     inv = model.inv
     t0 = time.perf_counter()
@@ -192,6 +206,8 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
     except MemoryError:
         out.complete, out.stopped_by = False, "memory"
         out.frontier = len(frontier) - pos + len(nxt)  # as for a budget: the states left unexpanded
+    # The search ends here: freeing its caches (tens of ms for large dicts) is not part of it.
+    out.seconds = time.perf_counter() - t0
     met = met_before = None  # type: ignore[assignment]
     model.drop_caches()  # the report (stability, counterexamples) gets their memory back
     out.states = len(seen)
@@ -201,7 +217,6 @@ def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False
         out.stored_bytes = (sys.getsizeof(seen) + len(seen) * sys.getsizeof(one)
                             + len(out.parent) * out.parent.itemsize + len(out.via) * out.via.itemsize)
     out.depth = depth
-    out.seconds = time.perf_counter() - t0
     if tracing:
         out.peak_bytes = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
