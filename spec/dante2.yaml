@@ -76,7 +76,7 @@ behaviors:
   clearance:
     exhibited_by: operator
     params:
-      desired_clearance: {default: 1.0 m, unit: m, range: [0.3, 1.8]}
+      desired_clearance: {default: 0.6 m, unit: m, range: [0.3, 0.9]}
   # Section 2.2: raise legs coordinates the lift of a group of legs.
   raise_legs:
     exhibited_by: operator

@@ -28,6 +28,7 @@ from hexnet.errors import UsageError
 from hexnet.graph import NetGraph
 from hexnet.invariants import Invariants, Violation
 from hexnet.semantics import Event, EventKind, Mode, NetState, Percept, RaiseMemory, Semantics
+from hexnet.spec.model import GeometryKind
 from hexnet.vocabulary import FREE_GAIT, Phase
 from hexnet.world import Command, LegSensors, Sensors, World
 
@@ -179,6 +180,8 @@ class Executor:
         self._pcache: list[dict[str, object]] = [{} for _ in graph.nodes]
         self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
+        # A frame walker's free frame is carried by the frames' translation, which move_body drives.
+        self._frame_walker = self.geometry.kind is GeometryKind.FRAME_WALKER
         self._fronts_for: tuple = (None, self._fronts)  # (pitch, roll) -> levelled swing targets
         self._slopes_for: tuple = ((), (0.0, 0.0))  # (supporting feet's world positions, their plane's slopes)
         # Lever arms of roll and pitch increments: the farthest foot's reach from the body's centre.
@@ -538,6 +541,8 @@ class Executor:
         Only the reach counts here (paper, section 3.2): a foot at the back of its stride ends
         strokes early until its gait steps it, which it does within one cycle.
         """
+        if self._frame_walker:
+            return  # its legs step by whole frames: the body moves only on one whole frame, never a lone leg
         blocked = self._limits(s)[0]
         for k in self.sem.raisers:
             m = self.state.mem[k]
@@ -712,6 +717,26 @@ def _move_body(ctx: _Ctx, k: int) -> None:
     # A supporting foot at the back of the stride envelope must not be pushed further: the body
     # waits for the step that frees it. (At its reach the world itself refuses to move the body.)
     ctx.body_speed = 0.0 if ex._limits(ctx.sensors)[1] else ex.param(k, "body_speed")
+    if ex._frame_walker:
+        _translate_free_frame(ctx, ex.param(k, "body_speed"))
+
+
+def _translate_free_frame(ctx: _Ctx, speed: float) -> None:
+    """Dante II: the translation actuator moves the free frame forward relative to the body.
+
+    The body (between the frames) advances on the supporting frame at ``speed`` while the free
+    frame advances as fast again relative to the body, so the frames' relative translation grows
+    at twice the body's pace and the free frame reaches the front of its stride as the
+    supporting one reaches the back. A frame walker has no move_legs: nothing else moves it.
+    """
+    ex = ctx.ex
+    phase, bump = ex.state.phase, ex.state.bump
+    fronts = ex._levelled_fronts(ctx.sensors)
+    step = speed * ctx.dt
+    for leg in range(ex.sem.legs):
+        if phase[leg] is Phase.FREE and not bump[leg]:
+            foot = ctx.feet[leg]
+            foot[0] = min(fronts[leg], foot[0] + step)
 
 
 @action("move_legs")
