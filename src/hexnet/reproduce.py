@@ -358,9 +358,11 @@ def write_report(res: dict, out: Path) -> list[Path]:
               f"radius 2-50 cm) from x = {FIRST_ROUGH:g} m, then {res['layout'][1]:g} m of fine gravel (at most "
               f"{GRAVEL_R_MAX / 2 * 100:.0f} cm tall), repeating. Without planning: the wave gait, default "
               "parameters (lift 0.10 m, body speed 0.02 m/s). With planning: the same start with the step-height, "
-              f"gait ({pace} when the {gp.lookahead:g} m ahead is clear, {gp.rough} at the default pace when it is rough) "
-              "and posture planners on. The speed gain comes from walking the clear stretches in tripod at "
-              "that pace, so it grows with the share of clear ground.", "",
+              f"gait ({gp.fast} when the {gp.lookahead:g} m ahead is clear, {gp.rough} when it is rough; pace "
+              f"{pace} while the path is seen) and posture planners on. Most of the speed gain is the pace: blind, "
+              "the body creeps so that the bump reflex catches a rock it could not know of; with the rocks ahead "
+              "mapped and each foot lifted over them it need not. The rest is the tripod on clear ground, so the "
+              "gain grows with the share of clear ground.", "",
               "| seed | without (m/min) | with (m/min) | ratio | bumps without | bumps with | bumps/m without | "
               "bumps/m with | tripod share on clear ground | tripod share on rocks |",
               "|---|---|---|---|---|---|---|---|---|---|"]

@@ -72,20 +72,23 @@ class GaitPlanner:
     stands more than ``clear_height`` above the strip's ground (5th percentile across it), and rough otherwise (or
     when part of it is beyond the sensing range). A switch to ``fast`` needs the path clear;
     the switch back to ``rough`` happens as soon as it is not. The planner also sets the pace that
-    goes with each gait (``move_body.body_speed``): ``speeds`` gives it for the gaits that walk
-    faster than the default pace (default: tripod at 0.06 m/s), others keep the default. Walking
-    blind, the default pace is cautious, so that the bump reflex stops the body before a leg is
-    driven hard into a rock; with the path ahead seen to be clear, that caution is not needed.
+    goes with each gait (``move_body.body_speed``) while the path ahead is seen: ``speeds`` gives
+    it per gait (default: tripod at 0.06 m/s on clear ground, wave at 0.05 m/s among rocks);
+    gaits not in it, and any gait while the path is unseen, keep the default pace. Walking blind,
+    the default pace (0.02 m/s) is cautious, so that the bump reflex stops the body before a leg is
+    driven hard into a rock it could not know of; with the path ahead mapped, and the step-height
+    planner lifting each foot over the rocks between it and its next foothold, few bumps are
+    expected and that caution is not needed (the bump reflex still inhibits move_body on one).
     """
 
     name = "gait"
 
     def __init__(self, *, fast: str = "tripod", rough: str = "wave", clear_height: float = 0.05,
-                 lookahead: float = 0.9, corridor: float = 0.1, speeds: dict[str, float] | None = None,
+                 lookahead: float = 0.6, corridor: float = 0.1, speeds: dict[str, float] | None = None,
                  period_s: float = 0.5):
         self.fast, self.rough, self.clear_height = fast, rough, clear_height
         self.lookahead, self.corridor, self.period_s = lookahead, corridor, period_s
-        self.speeds = {"tripod": 0.06} if speeds is None else dict(speeds)
+        self.speeds = {"tripod": 0.06, "wave": 0.05} if speeds is None else dict(speeds)
 
     def roughness(self, obs: Observation) -> float:
         """Height of the tallest obstacle over the ground of the path ahead (inf if unseen)."""
@@ -112,7 +115,7 @@ class GaitPlanner:
             why = f"{gait}: path {'clear' if gait == self.fast else 'rough'} ({rough:.2f} m)" \
                 if math.isfinite(rough) else f"{gait}: path unseen"
         out = [Setting("raise_legs", "gait", gait, why)]
-        speed = self.speeds.get(gait)
+        speed = self.speeds.get(gait) if math.isfinite(rough) else None
         default = obs.defaults.get(("move_body", "body_speed"))  # known once this planner changed it
         if speed is not None:
             out.append(Setting("move_body", "body_speed", speed))
