@@ -188,7 +188,12 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--seeds", type=int, default=None, metavar="N",
                      help="terrain seeds 1..N for (c) (default 10, or 3 with --quick)")
     rep.add_argument("--out", default="out/reproduce", metavar="DIR", help="output directory (default out/reproduce)")
-    rep.add_argument("--workers", type=int, default=1, metavar="N", help="walk in N processes (default 1)")
+    rep.add_argument("--workers", type=int, default=None, metavar="N",
+                     help="walk in N local processes (default 1); with --scheduler local, the cluster's size")
+    rep.add_argument("--scheduler", metavar="ADDRESS|local",
+                     help="walk on the Dask cluster at ADDRESS (e.g. tcp://host:8786), or on a new local one of "
+                          "--workers processes ('local'); needs pip install 'hexnet[dask]'. Same results.json as "
+                          "without it (outside timing); figures come back to DIR. See docs/scale-out.md")
     rep.add_argument("--spec", default="spec/hexapod.yaml", help="hexapod spec (default spec/hexapod.yaml)")
     rep.add_argument("--dante", default="spec/dante2.yaml", help="Dante II spec (default spec/dante2.yaml)")
     rep.set_defaults(func=cmd_reproduce)
@@ -470,11 +475,17 @@ def cmd_reproduce(args) -> int:
     if n < 1:
         print("hexnet reproduce: --seeds must be at least 1", file=sys.stderr)
         return EXIT_INPUT
+    if args.scheduler not in (None, "local") and args.workers is not None:
+        print(f"hexnet reproduce: --workers sizes a local pool or --scheduler local; the cluster at "
+              f"{args.scheduler} has its own workers", file=sys.stderr)
+        return EXIT_INPUT
+    # How the walks are spread (--workers, --scheduler) is left out: it does not change results.json.
     command = "hexnet reproduce" + (" --quick" if args.quick else "") + \
         (f" --seeds {args.seeds}" if args.seeds is not None else "")
     try:
-        res = reproduce(args.out, seeds=list(range(1, n + 1)), quick=args.quick, workers=args.workers,
-                        spec=args.spec, dante=args.dante, progress=progress_bar(), command=command)
+        res = reproduce(args.out, seeds=list(range(1, n + 1)), quick=args.quick,
+                        workers=1 if args.workers is None else args.workers, spec=args.spec, dante=args.dante,
+                        progress=progress_bar(), command=command, scheduler=args.scheduler)
     except UsageError as exc:
         print(f"hexnet reproduce: {exc}", file=sys.stderr)
         return EXIT_INPUT

@@ -13,18 +13,25 @@ Runs (each a :func:`hexnet.run.simulate` walk in the kinematic world):
 The terrain of (c) is a *patchy* Moore field (:func:`patchy_terrain`): stretches of the rough
 preset's rock field alternating with clear stretches of fine gravel, as in the paper's Fig. 12
 ("in smooth terrain the step height is reduced and the gait changed to tripod"). Everything is
-seeded: the same seeds give the same ``results.json`` byte for byte, except under ``timing``.
+seeded: the same seeds give the same ``results.json`` byte for byte, except under ``timing``, whether the
+walks run in this process, in ``workers`` local processes or on a Dask cluster (``scheduler``,
+docs/scale-out.md).
 """
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import html
 import json
 import math
 import os
 import re
 import statistics
+import tempfile
+import threading
 import time
+import uuid
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,7 +41,8 @@ import numpy as np
 
 from hexnet.errors import UsageError
 
-__all__ = ["Job", "PAPER", "TARGETS", "patchy_terrain", "jobs_for", "run_job", "reproduce", "write_report"]
+__all__ = ["Job", "PAPER", "TARGETS", "patchy_terrain", "jobs_for", "run_job", "reproduce", "run_on_dask",
+           "walk_on_worker", "write_report"]
 
 PAPER = {"speed_without_planning_m_per_min": 0.23, "speed_with_planning_m_per_min": 0.47, "speed_ratio": 2.04,
          "dante_average_m_per_min": 0.51, "dante_sprint_m_per_min": 0.67}
@@ -46,6 +54,9 @@ ROUGH_LEN, CLEAR_LEN, FIRST_ROUGH = 2.0, 3.0, 1.0
 """Patchy terrain layout (m): rough stretches of 2 m from x = 1 m, then 3 m clear, repeating."""
 GRAVEL_R_MAX = 0.06
 """Largest rock (radius, m) of the clear stretches: fine gravel at most 3 cm tall."""
+CONNECT_TIMEOUT_S = 10.0
+"""How long ``--scheduler ADDRESS`` waits for the scheduler before giving up (exit 2, not a hang)."""
+DASK_INSTALL = "pip install 'hexnet[dask]'"
 
 
 def patchy_terrain(seed: int, length: float, *, width: float = 3.0, rough_len: float = ROUGH_LEN,
@@ -199,8 +210,13 @@ def _tripod_where(ticks, layout: tuple[float, float]) -> tuple[float, float]:
 
 def reproduce(out: str | os.PathLike, *, seeds: Sequence[int], quick: bool = False, workers: int = 1,
               spec: str = "spec/hexapod.yaml", dante: str = "spec/dante2.yaml",
-              progress: Callable[[float], None] | None = None, command: str = "") -> dict:
-    """Run (a)-(e), write ``results.json``, ``report.md`` and ``report.html`` into ``out``; the results."""
+              progress: Callable[[float], None] | None = None, command: str = "",
+              scheduler: str | None = None) -> dict:
+    """Run (a)-(e), write ``results.json``, ``report.md`` and ``report.html`` into ``out``; the results.
+
+    ``scheduler``: walk on the Dask cluster at this address, or on a new local one of ``workers``
+    processes for ``"local"`` (:func:`run_on_dask`); ``None`` walks here or in a local process pool.
+    """
     if not seeds:
         raise UsageError("reproduce needs at least one seed")
     if workers < 1:
@@ -215,7 +231,11 @@ def reproduce(out: str | os.PathLike, *, seeds: Sequence[int], quick: bool = Fal
     rows: list[dict] = []
     if progress:
         progress(0.0)
-    if workers == 1:
+    where: dict = {"workers": workers}
+    if scheduler is not None:
+        rows, threads = run_on_dask(jobs, out, scheduler, workers=workers, progress=progress)
+        where = {"workers": threads, "scheduler": scheduler}
+    elif workers == 1:
         for k, j in enumerate(jobs):
             rows.append(run_job(j, str(out)))
             if progress:
@@ -235,7 +255,7 @@ def reproduce(out: str | os.PathLike, *, seeds: Sequence[int], quick: bool = Fal
             rows = [got[i] for i in range(len(jobs))]
     results = summarise(rows, seeds=list(seeds), quick=quick)
     results["command"] = command
-    results["timing"] = {"wall_s": round(time.perf_counter() - t0, 2), "workers": workers,
+    results["timing"] = {"wall_s": round(time.perf_counter() - t0, 2), **where,
                          "walk_wall_s": {f"{r['run']}:{r['seed']}": r["wall_s"] for r in rows}}
     for r in rows:
         r.pop("wall_s", None)
@@ -244,6 +264,73 @@ def reproduce(out: str | os.PathLike, *, seeds: Sequence[int], quick: bool = Fal
         fh.write("\n")
     write_report(results, out)
     return results
+
+
+# -- the walks on a Dask cluster --------------------------------------------------------------------
+
+_WALK_LOCK = threading.Lock()
+"""One walk at a time per worker process: a walk is pure-Python CPU work (threads only share the GIL)
+and figures are drawn under ``matplotlib.rc_context``, which sets process-wide rcParams."""
+
+
+def walk_on_worker(job: Job, spec_text: str) -> tuple[dict, dict[str, bytes]]:
+    """:func:`run_job` on a Dask worker that shares no files with the client.
+
+    The spec comes as text and is written to a scratch directory; the figures are drawn there and go
+    back as bytes (``{path relative to the report: PNG}``), so the client writes them beside its report.
+    """
+    with _WALK_LOCK, tempfile.TemporaryDirectory(prefix="hexnet-walk-") as tmp:
+        spec = Path(tmp) / Path(job.spec).name  # the same file name, so any diagnostic reads the same
+        spec.write_text(spec_text, encoding="utf-8")
+        figs = Path(tmp) / "out"
+        row = run_job(dataclasses.replace(job, spec=str(spec)), str(figs))
+        return row, {f: (figs / f).read_bytes() for f in row.get("figures", ())}
+
+
+def run_on_dask(jobs: Sequence[Job], out: Path, scheduler: str, *, workers: int = 1,
+                progress: Callable[[float], None] | None = None) -> tuple[list[dict], int]:
+    """Walk ``jobs`` on the Dask cluster at ``scheduler`` (``"local"``: a new LocalCluster of ``workers``
+    single-threaded processes); their rows in job order, whatever order they finish in, and the cluster's
+    thread count. Figures are written under ``out``.
+    """
+    try:
+        from distributed import Client, LocalCluster, as_completed
+        from distributed.comm import resolve_address
+    except ImportError:
+        raise UsageError(f"--scheduler needs Dask: {DASK_INSTALL}") from None
+    if scheduler != "local":
+        try:  # before Client(): one built on a malformed address stalls 20 s at exit and prints a traceback
+            resolve_address(scheduler)
+        except (OSError, ValueError) as exc:
+            raise UsageError(f"--scheduler {scheduler}: not a Dask scheduler address (tcp://host:8786 or local): "
+                             f"{exc}") from None
+    texts = {p: Path(p).read_text(encoding="utf-8") for p in sorted({j.spec for j in jobs})}
+    with contextlib.ExitStack() as stack:
+        target: object = scheduler
+        if scheduler == "local":
+            target = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                                      dashboard_address=None))
+        try:
+            client = stack.enter_context(Client(target, timeout=CONNECT_TIMEOUT_S, set_as_default=False))
+        except (OSError, ValueError) as exc:  # refused, timed out, or not an address
+            reason = (str(exc).splitlines() or [type(exc).__name__])[0]
+            raise UsageError(f"cannot connect to the Dask scheduler at {scheduler}: {reason}") from None
+        threads = sum(client.nthreads().values())
+        tag = uuid.uuid4().hex[:8]  # this sweep's keys, apart from another sweep's on a shared cluster
+        # Longest walks first (higher priority runs first) so that the workers end together.
+        index = {client.submit(walk_on_worker, j, texts[j.spec], key=f"hexnet-walk-{j.run}-{j.seed}-{tag}",
+                               priority=round(60 * j.minutes), pure=False): i for i, j in enumerate(jobs)}
+        rows: list[dict | None] = [None] * len(jobs)
+        for done, fut in enumerate(as_completed(index, loop=client.loop), 1):
+            row, figures = fut.result()
+            for rel, data in figures.items():
+                path = out / rel
+                path.parent.mkdir(parents=True, exist_ok=True)
+                path.write_bytes(data)
+            rows[index[fut]] = row  # by job index: results.json does not depend on who finished first
+            if progress:
+                progress(done / len(jobs))
+    return [r for r in rows if r is not None], threads
 
 
 def _stats(values: list[float]) -> dict:
