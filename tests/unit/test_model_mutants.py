@@ -1,0 +1,148 @@
+"""Tests written to kill mutants of the checker's transition system (verify.model) that the rest of the
+focused selection let survive (docs/mutation.md). Each asserts behaviour: the assumptions a report states,
+state counts, encodings and the verdicts and orbits of reached states."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import hexnet
+from verify.model import Environment, Model
+from verify.search import Budget, Finding, explore
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL = ROOT / "tests" / "corpus" / "check" / "holds-2legs-000" / "spec.yaml"
+TRIPOD = ROOT / "tests" / "specs" / "hexapod_tripod.yaml"
+
+_BUMPS = "a swinging foot may bump terrain at any time"
+_SLIPS = "a supporting foot may slip or its foothold crumble at any time"
+_GUARD = ", one at a time, and only while its neighbours stand and none of them is selected or exhibited free"
+_NONE = "no environment events: the terrain never bumps or slips a foot"
+
+
+@pytest.fixture(scope="module")
+def small():
+    return hexnet.compile(hexnet.load(SMALL))
+
+
+def _with_capacity(path: Path, capacity: int):
+    text = path.read_text(encoding="utf-8")
+    assert "capacity: 4" in text
+    return hexnet.compile(hexnet.loads(text.replace("capacity: 4", f"capacity: {capacity}"),
+                                       f"<{path.stem}, capacity {capacity}>"))
+
+
+def _reached(model: Model, levels: int):
+    """The distinct states of the first ``levels`` breadth-first levels (by encoding)."""
+    level, seen, out = [model.initial()], set(), []
+    for _ in range(levels):
+        nxt = []
+        for s in level:
+            raw = model.encode(s)
+            if raw in seen:
+                continue
+            seen.add(raw)
+            out.append(s)
+            nxt += [t for _, t, _ in model.successors(s)]
+        level = nxt
+    return out
+
+
+@pytest.mark.parametrize("bumps,slips,guarded,expected", [
+    (True, True, True, [_BUMPS, _SLIPS + _GUARD]),
+    (True, True, False, [_BUMPS, _SLIPS]),
+    (True, False, True, [_BUMPS]),
+    (False, True, True, [_SLIPS + _GUARD]),
+    (False, True, False, [_SLIPS]),
+    (False, False, True, [_NONE]),
+    (False, False, False, [_NONE]),
+])
+def test_the_environment_states_its_assumptions_exactly(bumps, slips, guarded, expected):
+    """The assumptions every verdict is stated under (report, Promela, SPIN), word for word."""
+    assert Environment(bumps=bumps, slips=slips, guarded_slips=guarded).assumptions() == expected
+
+
+def test_message_ages_grow_by_one_per_world_event(small):
+    """With max_delay 2 a message may be overtaken by two world events: ages 0, 1 and 2 are all reached,
+    and the bounded search has exactly this many states."""
+    m = Model(small, max_delay=2)
+    ages = {a for s in _reached(m, 8) for fifo in s.ages for a in fifo}
+    assert ages == {0, 1, 2}
+    ex = explore(Model(small, max_delay=2), Budget(max_depth=8))
+    assert (ex.states, ex.transitions, ex.frontier) == (65, 94, 25)
+
+
+def test_a_cancelled_message_takes_its_age_with_it():
+    """A full one-message FIFO cancels the undelivered opposite message: the ages kept are those of the
+    messages still in flight, one per message, and the bounded search has exactly this many states."""
+    tiny = hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "mutants" / "tiny_fifo.yaml"))
+    m = Model(tiny, max_delay=1)
+    cancelled = 0
+    for s in _reached(m, 6):
+        for idx, e in enumerate(m._tracked):
+            assert len(s.ages[idx]) == len(s.net.chans[e])
+        for ev, t, overflow in m.successors(s):
+            cancelled += bool(overflow)
+            assert [len(a) for a in t.ages] == [len(t.net.chans[e]) for e in m._tracked]
+    assert cancelled
+    ex = explore(Model(tiny, max_delay=1), Budget(max_depth=6))
+    assert (ex.states, ex.transitions, ex.frontier) == (369, 750, 122)
+    assert set(ex.findings) == {"bounded-fifo"}
+
+
+def test_long_fifos_are_encoded_exactly(small):
+    """Capacity 8 does not fit a FIFO in one byte (the marshal encoding): every state decodes back to itself
+    and the search sees the same 150 states as with capacity 4 (no FIFO of this network holds more)."""
+    m = Model(_with_capacity(SMALL, 8))
+    states = _reached(m, 40)
+    assert len(states) > 50
+    for s in states:
+        raw = m.encode(s)
+        back = m.decode(raw)
+        assert m.encode(back) == raw
+        assert (back.net.phase, back.net.bump, back.net.mem) == (s.net.phase, s.net.bump, s.net.mem)
+        for e in m.relevant_edges:
+            assert (back.net.regs[e], back.net.out[e], back.net.chans[e]) == (s.net.regs[e], s.net.out[e],
+                                                                              s.net.chans[e])
+    ex = explore(Model(_with_capacity(SMALL, 8)))
+    assert (ex.states, ex.transitions, ex.depth) == (150, 255, 62)
+
+
+def test_orbit_without_automorphisms_is_the_state_itself(small):
+    """No symmetry asked for, or none verified (the 2-leg corpus network has none): a state's key is its own."""
+    for m in (Model(hexnet.compile(hexnet.load(TRIPOD)), symmetry=False), Model(small)):
+        assert m.symmetry is None or not m.symmetry.group
+        for s in _reached(m, 10):
+            raw = m.encode(s)
+            assert m.orbit(s, raw) == raw
+
+
+def test_orbit_with_long_fifos_is_the_least_encoding_of_the_state_and_its_image():
+    """Capacity 8 (the marshal encoding, not a byte permutation): orbit() maps the state itself."""
+    from verify.symmetry import apply
+
+    m = Model(_with_capacity(TRIPOD, 8))
+    (auto,) = m.symmetry.group
+    moved = 0
+    for s in _reached(m, 20):
+        raw = m.encode(s)
+        image = m.encode(apply(m, auto, s))
+        assert m.orbit(s, raw) == min(raw, image)
+        moved += raw != image
+    assert moved > 10
+    ex = explore(Model(_with_capacity(TRIPOD, 8)), Budget(max_depth=30))
+    assert (ex.states, ex.transitions, ex.frontier) == (989, 3612, 9)  # as with capacity 4
+
+
+def test_remembered_verdicts_are_those_of_the_state():
+    """no_last_leg_memory recovers leg 0 twice: states that differ only in raise_legs' memory (which leg was
+    recovered last) have different verdicts, so the first violation is found at its shallowest depth."""
+    g = hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "mutants" / "no_last_leg_memory.yaml"))
+    m = Model(g)
+    for s in _reached(m, 20):
+        assert m.violations(s.net) == m.inv.violations(s.net)
+    ex = explore(Model(g), Budget(max_depth=20))
+    assert ex.findings == {"no-leg-recovered-twice": Finding(
+        "no-leg-recovered-twice", "recovering(0) and recovered_last(0)", 280, 18)}
