@@ -149,7 +149,8 @@ def test_a_kept_graph_is_never_symmetry_reduced(tripod):
     assert len(kept.index) == kept.states and len(kept.edges) == kept.transitions
 
 
-def test_memory_budget_traces_only_when_asked(small):
+def test_the_memory_limit_is_traced_only_when_asked(small):
+    # (not named *memory_budget*: the mutation selection leaves out test_verify's slow memory-budget test)
     ex = explore(Model(small), Budget(max_memory=1))
     assert (ex.complete, ex.stopped_by) == (False, "max-memory") and ex.peak_bytes > 0
     free = explore(Model(small))
@@ -230,3 +231,42 @@ def test_a_memory_error_in_the_search_is_an_honest_partial_report(small, monkeyp
     ex = explore(m)
     assert (ex.complete, ex.stopped_by) == (False, "memory")
     assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (29, 40, 10, 7)
+
+
+def test_explore_leaves_the_garbage_collector_as_it_found_it(small):
+    """The search pauses the cyclic GC; afterwards it is on again if it was on, off if it was off."""
+    import gc
+
+    assert gc.isenabled()
+    explore(Model(small))
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        explore(Model(small))
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+
+
+def test_stop_on_finding_ends_the_search_after_the_level_that_found_one():
+    """arbitration_exhibit breaks free-contact-exclusive one step from the start (and stands unstably at the
+    start): asked to stop on a finding, the search expands the initial state only."""
+    g = hexnet.compile(hexnet.load(ROOT / "tests/corpus/check/violated-2legs-762/spec.yaml"))
+    first = {"cog-in-support": Finding("cog-in-support", "stable", 0, 0),
+             "free-contact-exclusive": Finding("free-contact-exclusive",
+                                               "active('free_leg[0]') and active('contact_leg[0]')", 1, 1)}
+    stopped = explore(Model(g), stop_on_finding=True)
+    assert (stopped.states, stopped.transitions, stopped.findings) == (5, 4, first)
+    whole = explore(Model(g))
+    assert (whole.states, whole.transitions, whole.depth, whole.findings) == (96, 276, 8, first)
+
+
+def test_a_kept_graph_that_returns_to_the_initial_state_numbers_each_state_once():
+    """violated-2legs-762 steps back into its initial state: those transitions end at state 0, and every
+    state keeps one number, one parent and one event."""
+    g = hexnet.compile(hexnet.load(ROOT / "tests/corpus/check/violated-2legs-762/spec.yaml"))
+    ex = explore(Model(g), keep_graph=True)
+    assert ex.states == 96 and len(ex.parent) == len(ex.via) == ex.states
+    assert sorted(ex.index.values()) == list(range(ex.states))
+    assert sum(1 for _, j, _ in ex.edges if j == 0) == 2
+    assert all(0 <= ex.parent[j] < j for j in range(1, ex.states))
