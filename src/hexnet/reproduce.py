@@ -308,29 +308,55 @@ def run_on_dask(jobs: Sequence[Job], out: Path, scheduler: str, *, workers: int 
     with contextlib.ExitStack() as stack:
         target: object = scheduler
         if scheduler == "local":
+            # No dashboard; the scheduler's HTTP server on a free loopback port (its default, 8787, warns
+            # when another cluster holds it).
             target = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                                      dashboard_address=None))
+                                                      dashboard_address=None,
+                                                      scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}))
         try:
             client = stack.enter_context(Client(target, timeout=CONNECT_TIMEOUT_S, set_as_default=False))
         except (OSError, ValueError) as exc:  # refused, timed out, or not an address
             reason = (str(exc).splitlines() or [type(exc).__name__])[0]
             raise UsageError(f"cannot connect to the Dask scheduler at {scheduler}: {reason}") from None
+        _same_versions(client)
         threads = sum(client.nthreads().values())
         tag = uuid.uuid4().hex[:8]  # this sweep's keys, apart from another sweep's on a shared cluster
+        # Each spec goes to the cluster once, not inside each of thousands of tasks.
+        sent = {p: client.scatter([t], hash=False)[0] for p, t in texts.items()}
         # Longest walks first (higher priority runs first) so that the workers end together.
-        index = {client.submit(walk_on_worker, j, texts[j.spec], key=f"hexnet-walk-{j.run}-{j.seed}-{tag}",
+        index = {client.submit(walk_on_worker, j, sent[j.spec], key=f"hexnet-walk-{j.run}-{j.seed}-{tag}",
                                priority=round(60 * j.minutes), pure=False): i for i, j in enumerate(jobs)}
         rows: list[dict | None] = [None] * len(jobs)
         for done, fut in enumerate(as_completed(index, loop=client.loop), 1):
+            i = index.pop(fut)  # the cluster forgets a walk's result once it is here
             row, figures = fut.result()
             for rel, data in figures.items():
                 path = out / rel
                 path.parent.mkdir(parents=True, exist_ok=True)
                 path.write_bytes(data)
-            rows[index[fut]] = row  # by job index: results.json does not depend on who finished first
+            rows[i] = row  # by job index: results.json does not depend on who finished first
             if progress:
                 progress(done / len(jobs))
     return [r for r in rows if r is not None], threads
+
+
+SAME_ON_WORKERS = ("python", "hexnet", "numpy", "matplotlib")
+"""What a worker must have as the client has it for its walks (and figures) to be the local path's."""
+
+
+def _same_versions(client) -> None:
+    """A :class:`UsageError` naming the first worker without hexnet, or with another version of
+    :data:`SAME_ON_WORKERS` than this client's (workers that join later are not checked)."""
+    versions = client.get_versions(packages=[p for p in SAME_ON_WORKERS if p != "python"])
+    ours = versions["client"]["packages"]
+    for addr, worker in sorted(versions["workers"].items()):
+        theirs = worker["packages"]
+        if theirs.get("hexnet") is None:
+            raise UsageError(f"the Dask worker {addr} cannot import hexnet: install it there ({DASK_INSTALL})")
+        for pkg in SAME_ON_WORKERS:
+            if theirs.get(pkg) != ours.get(pkg):
+                raise UsageError(f"the Dask worker {addr} has {pkg} {theirs.get(pkg)}, this client {ours.get(pkg)}: "
+                                 "its walks could differ from the local path's; install the same versions there")
 
 
 def _stats(values: list[float]) -> dict:

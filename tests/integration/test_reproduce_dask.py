@@ -68,8 +68,8 @@ def test_cluster_at_an_address_gives_the_local_results(reference, tiny, tmp_path
     distributed = pytest.importorskip("distributed")
     out = tmp_path / "dask"
     seen: list[float] = []
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}) as cluster:
         rp.reproduce(out, seeds=SEEDS, quick=True, scheduler=cluster.scheduler_address, progress=seen.append,
                      command="hexnet reproduce --quick --seeds 2")
     here, here_timing = _without_timing(reference)
@@ -136,3 +136,30 @@ def test_workers_with_a_cluster_address_is_a_usage_error(capsys):
     """--workers sizes a local pool or --scheduler local, not a cluster that has its own workers."""
     assert main(["reproduce", "--scheduler", "tcp://127.0.0.1:8786", "--workers", "4"]) == 2
     assert "has its own workers" in capsys.readouterr().err
+
+
+class _Versions:
+    """A stand-in for a Client's get_versions: this client's packages and one worker's."""
+
+    def __init__(self, worker: dict):
+        self.worker = worker
+
+    def get_versions(self, packages=()):
+        ours = {"python": "3.11.7.final.0", "hexnet": "0.1.0", "numpy": "2.0.0", "matplotlib": "3.9.0"}
+        return {"client": {"packages": ours}, "workers": {"tcp://w:1": {"packages": {**ours, **self.worker}}}}
+
+
+@pytest.mark.parametrize("worker, says", [
+    ({}, None),
+    ({"hexnet": None}, "tcp://w:1 cannot import hexnet"),
+    ({"numpy": "1.26.4"}, "tcp://w:1 has numpy 1.26.4, this client 2.0.0"),
+])
+def test_workers_must_have_the_client_s_versions(worker, says):
+    """A worker without hexnet, or with another numpy (say), is refused before any walk: its results could differ."""
+    from hexnet.errors import UsageError
+
+    if says is None:
+        rp._same_versions(_Versions(worker))
+        return
+    with pytest.raises(UsageError, match=says):
+        rp._same_versions(_Versions(worker))
