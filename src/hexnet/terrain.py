@@ -66,7 +66,7 @@ import math
 import os
 import re
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -230,31 +230,56 @@ def sample_rocks(size: tuple[float, float], seed: int | np.random.Generator = 0,
     return x, y, radius
 
 
+_BOX_PAD = 1e-7  # cells: a rock's square of nodes reaches this far past its radius (rounding of u - R)
+
+
 def _stamp(layer: np.ndarray, origin: tuple[float, float], cell: float, x: np.ndarray, y: np.ndarray,
            radius: np.ndarray, height: np.ndarray) -> None:
-    """Max-combine half-spheroid rocks into ``layer`` (in place), evaluated at the grid nodes."""
+    """Max-combine half-spheroid rocks into ``layer`` (in place), evaluated at the grid nodes.
+
+    A rock of radius ``R`` cells at ``(u, v)`` (cells) is evaluated on the square of
+    ``floor(2R) + 2`` nodes a side from ``(floor(u - R), floor(v - R))``: every node within ``R`` of
+    its centre. The squared offsets are computed per column and per row of that square (the
+    distance is separable) and only summed per node, and a node's height ``h * sqrt(1 - d2 / r2)``
+    only where ``d2 < r2``: the same floats, from the same operations, as evaluating it at every
+    node of a larger square and keeping the positive ones (``q > 0`` implies ``d2 < r2``, rounding
+    being monotone). Rocks are grouped by the size of their square; only the squares that cross
+    the grid's edge are tested against it node by node.
+    """
     ny, nx = layer.shape
     flat = layer.reshape(-1)
     u = (x - origin[0]) / cell
     v = (y - origin[1]) / cell
-    # Half-width (in cells) of the square of nodes around the nearest node that holds the rock.
-    k = np.ceil(radius / cell + 0.5).astype(np.int64)
-    for kv in np.unique(k).tolist():
-        sel = np.flatnonzero(k == kv)
-        off = np.arange(-kv, kv + 1, dtype=np.int64)
-        per = off.size * off.size
-        step = max(1, (1 << 22) // per)  # bound the temporary arrays to a few million entries
-        for s in range(0, sel.size, step):
-            idx = sel[s:s + step]
-            uu, vv = u[idx][:, None, None], v[idx][:, None, None]
-            ii = np.rint(uu).astype(np.int64) + off[None, None, :]
-            jj = np.rint(vv).astype(np.int64) + off[None, :, None]
-            dx, dy = (ii - uu) * cell, (jj - vv) * cell
-            r = radius[idx][:, None, None]
-            q = 1.0 - (dx * dx + dy * dy) / (r * r)
-            inside = (q > 0) & (ii >= 0) & (ii < nx) & (jj >= 0) & (jj < ny)
-            z = np.broadcast_to(height[idx][:, None, None], q.shape)[inside] * np.sqrt(q[inside])
-            np.maximum.at(flat, (jj * nx + ii)[inside], z)
+    rc = radius / cell
+    w = (np.floor(2 * rc + 2 * _BOX_PAD) + 2).astype(np.int64)
+    i0 = np.floor(u - rc - _BOX_PAD).astype(np.int64)
+    j0 = np.floor(v - rc - _BOX_PAD).astype(np.int64)
+    inside = (i0 >= 0) & (i0 + w <= nx) & (j0 >= 0) & (j0 + w <= ny)
+    crossing = ~inside & (i0 + w > 0) & (i0 < nx) & (j0 + w > 0) & (j0 < ny)  # the rest miss the grid
+    base = j0 * nx + i0
+    for edge, which in ((False, inside), (True, crossing)):
+        for wv in np.unique(w[which]).tolist():
+            sel = np.flatnonzero(which & (w == wv))
+            off = np.arange(wv, dtype=np.int64)
+            box = (off * nx)[:, None] + off[None, :]  # node offsets of the square: rows along y
+            step = max(1, (1 << 16) // (wv * wv))  # temporaries of 64k entries: they stay in the cache
+            for s in range(0, sel.size, step):
+                idx = sel[s:s + step]
+                ii = i0[idx][:, None] + off
+                jj = j0[idx][:, None] + off
+                dx, dy = (ii - u[idx][:, None]) * cell, (jj - v[idx][:, None]) * cell
+                r = radius[idx]
+                r2 = (r * r)[:, None, None]
+                d2 = (dy * dy)[:, :, None] + (dx * dx)[:, None, :]  # (rocks, rows, columns)
+                near = d2 < r2
+                if edge:
+                    near &= ((jj >= 0) & (jj < ny))[:, :, None]
+                    near &= ((ii >= 0) & (ii < nx))[:, None, :]
+                q = 1.0 - d2[near] / np.broadcast_to(r2, near.shape)[near]
+                node = (base[idx][:, None, None] + box)[near]
+                z = np.broadcast_to(height[idx][:, None, None], near.shape)[near]
+                keep = q > 0
+                np.maximum.at(flat, node[keep], z[keep] * np.sqrt(q[keep]))
 
 
 def _axis(u: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -283,7 +308,8 @@ class Terrain:
     elevation: np.ndarray
     cell: float = CELL
     origin: tuple[float, float] = (0.0, 0.0)
-    rocks: tuple[Rock, ...] = ()
+    rocks: InitVar[Any] = ()
+    """The rocks, a tuple of :class:`Rock` (read back as one; see :attr:`Terrain.rocks`)."""
     name: str = "custom"
     seed: int | None = None
     rock_model: RockModel | None = None
@@ -292,8 +318,10 @@ class Terrain:
     """The preset's surface parameters (sorted name, value pairs), for the record."""
     _geo: tuple[float, float, float, int, int, memoryview] = field(init=False, repr=False)
     """(x0, y0, cell, nx, ny, flat float view of the elevation) for the scalar path."""
+    _rocks: tuple[Rock, ...] | _RockArrays = field(init=False, repr=False)
+    """The rocks, or the arrays they are built from on first use (:func:`make_terrain`)."""
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, rocks: Any) -> None:
         try:
             e = np.array(self.elevation, dtype=np.float64, order="C", copy=True)
         except (TypeError, ValueError) as exc:
@@ -309,7 +337,7 @@ class Terrain:
         set_(self, "elevation", e)
         set_(self, "cell", cell)
         set_(self, "origin", (_real("origin x0", ox), _real("origin y0", oy)))
-        set_(self, "rocks", tuple(self.rocks))
+        set_(self, "_rocks", rocks if type(rocks) is _RockArrays else tuple(rocks))
         set_(self, "params", tuple(self.params))
         set_(self, "_geo", (self.origin[0], self.origin[1], cell, int(e.shape[1]), int(e.shape[0]),
                             memoryview(e).cast("B").cast("d")))
@@ -326,11 +354,15 @@ class Terrain:
 
     def __repr__(self) -> str:  # a summary: the grid and the rock list can be large
         return (f"Terrain(name={self.name!r}, seed={self.seed!r}, shape={self.shape}, cell={self.cell!r}, "
-                f"origin={self.origin!r}, rocks={len(self.rocks)})")
+                f"origin={self.origin!r}, rocks={self._rock_count()})")
 
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
-        return (Terrain, (self.elevation, self.cell, self.origin, self.rocks, self.name, self.seed,
+        return (Terrain, (self.elevation, self.cell, self.origin, self._rocks, self.name, self.seed,
                           self.rock_model, self.params))
+
+    def _rock_count(self) -> int:
+        rocks = self._rocks
+        return rocks.x.size if type(rocks) is _RockArrays else len(rocks)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -402,6 +434,34 @@ class Terrain:
         h = self.cell
         return ((self.height(x + h, y) - self.height(x - h, y)) / (2 * h),
                 (self.height(x, y + h) - self.height(x, y - h)) / (2 * h))
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class _RockArrays:
+    """Rocks as the arrays :func:`make_terrain` drew (x, y, radius, height): the :class:`Rock` records
+    of a long strip (hundreds of thousands) cost a third of a second to make, and a walk never
+    reads them, so :attr:`Terrain.rocks` makes them on first use."""
+
+    x: np.ndarray
+    y: np.ndarray
+    radius: np.ndarray
+    height: np.ndarray
+
+    def build(self) -> tuple[Rock, ...]:
+        return _rocks(self.x.tolist(), self.y.tolist(), self.radius.tolist(), self.height.tolist())
+
+
+def _terrain_rocks(self: Terrain) -> tuple[Rock, ...]:
+    rocks = self._rocks
+    if type(rocks) is _RockArrays:
+        rocks = rocks.build()
+        object.__setattr__(self, "_rocks", rocks)
+    return rocks
+
+
+# Set after the class is made: a property in its body would be taken as the ``rocks`` argument's default.
+Terrain.rocks = property(_terrain_rocks, doc="The rocks that made the terrain (tuple of :class:`Rock`), "
+                                             "made on first use from the drawn arrays.")  # type: ignore[assignment]
 
 
 def _check_grid(e: np.ndarray, what: str) -> None:
@@ -498,7 +558,7 @@ def make_terrain(preset: str, *, seed: int | np.random.Generator = 0, size: tupl
     if "step" in surfaces:
         base += np.where(xs >= values["step_at"] - _SNAP * cell, values["step_height"], 0.0)[None, :]
 
-    rocks: tuple[Rock, ...] = ()
+    rocks: tuple[Rock, ...] | _RockArrays = ()
     model = None
     if rough:
         model = RockModel(**{k: values[k] for k in _ROCK_PARAMS})
@@ -511,7 +571,7 @@ def make_terrain(preset: str, *, seed: int | np.random.Generator = 0, size: tupl
         layer = np.zeros_like(base)
         _stamp(layer, (ox, oy), cell, x, y, r, h)
         base = base + layer
-        rocks = _rocks(x.tolist(), y.tolist(), r.tolist(), h.tolist())
+        rocks = _RockArrays(x, y, r, h)
     params = tuple(sorted((k, v) for k, v in values.items() if k not in _ROCK_PARAMS))
     return Terrain(base, cell=cell, origin=(ox, oy), rocks=rocks, name=preset, seed=seed_value,
                    rock_model=model, params=params)
