@@ -146,3 +146,21 @@ def test_remembered_verdicts_are_those_of_the_state():
     ex = explore(Model(g), Budget(max_depth=20))
     assert ex.findings == {"no-leg-recovered-twice": Finding(
         "no-leg-recovered-twice", "recovering(0) and recovered_last(0)", 280, 18)}
+
+
+def test_a_network_with_few_links_decodes_exactly():
+    """mini without its inhibits has 13 relevant links, fewer than the 16 bytes of phases, bumps and memory
+    that come first in an encoding: every state still decodes back to itself, and the search sees 4 states."""
+    text = (ROOT / "tests" / "specs" / "mini.yaml").read_text(encoding="utf-8")
+    inhibit = '  - {from: "free_leg[i]", to: "contact_leg[i]", kind: inhibit, for: "i in legs"}\n'
+    assert inhibit in text
+    g = hexnet.compile(hexnet.loads(text.replace(inhibit, ""), "<mini without inhibits>"))
+    m = Model(g)
+    assert len(m.relevant_edges) == 13 < 2 * m.sem.legs + 4
+    for s in _reached(m, 5):
+        raw = m.encode(s)
+        back = m.decode(raw)
+        assert m.encode(back) == raw and back.net.regs == s.net.regs and back.net.out == s.net.out
+        assert back.net.chans == s.net.chans
+    ex = explore(Model(g))
+    assert (ex.states, ex.transitions, ex.depth) == (4, 6, 1)

@@ -186,7 +186,7 @@ def test_budgets_are_looked_at_every_16_expansions_or_transitions(small, monkeyp
     search stops at exactly the first look at or after ``timeout``, with exactly this partial coverage."""
     import verify.search as search
 
-    ticks = itertools.count()
+    ticks = itertools.count(1000)  # not from 0: the time spent is the reading minus the start's
     monkeypatch.setattr(search.time, "perf_counter", lambda: float(next(ticks)))
     ex = explore(Model(small), Budget(timeout=timeout))
     assert (ex.states, ex.transitions, ex.depth, ex.frontier) == expected
@@ -259,6 +259,7 @@ def test_stop_on_finding_ends_the_search_after_the_level_that_found_one():
     assert (stopped.states, stopped.transitions, stopped.findings) == (5, 4, first)
     whole = explore(Model(g))
     assert (whole.states, whole.transitions, whole.depth, whole.findings) == (96, 276, 8, first)
+    assert (whole.complete, whole.stopped_by, whole.frontier) == (True, None, 0)
 
 
 def test_a_kept_graph_that_returns_to_the_initial_state_numbers_each_state_once():
@@ -270,3 +271,52 @@ def test_a_kept_graph_that_returns_to_the_initial_state_numbers_each_state_once(
     assert sorted(ex.index.values()) == list(range(ex.states))
     assert sum(1 for _, j, _ in ex.edges if j == 0) == 2
     assert all(0 <= ex.parent[j] < j for j in range(1, ex.states))
+
+
+def test_a_gait_switch_does_not_hide_a_deadlock():
+    """Unreduced, with gait switching explored, the operator may switch gaits in every state: a network stuck
+    but for that is still deadlocked (violated-2legs-765: lower_legs never signals raise_legs)."""
+    g = hexnet.compile(hexnet.load(ROOT / "tests/corpus/check/violated-2legs-765/spec.yaml"))
+    ex = explore(Model(g, gaits=("wave", "grouped"), reduce=False, symmetry=False))
+    assert (ex.states, ex.transitions) == (99, 249)
+    assert ex.findings["no-deadlock"] == Finding(
+        "no-deadlock", "some step of the network or the robot is always possible", 55, 11,
+        "nothing can happen but a bump or a slip: the network and the robot are stuck")
+
+
+def test_the_least_margin_is_that_of_the_first_state_standing_on_it(small):
+    """Legs 0 and 1 alone stand at the same (worst) margin, first at state 1, then at state 55: the report
+    names state 1."""
+    m = Model(small)
+    ex = explore(m)
+    assert ex.supports == {(0, 1): 0, (0,): 1, (1,): 55}
+    assert m.inv.margin((0,)) == m.inv.margin((1,)) < m.inv.margin((0, 1))
+    assert ex.min_margin == (m.inv.margin((0,)), 1)
+
+
+def test_the_search_reports_its_time_and_what_it_stores(small):
+    """``seconds`` is the search's own wall time; ``stored_bytes`` what its table of digests (here the
+    digest -> index map, kept with the graph) and its parent and event arrays hold."""
+    import sys
+    import time
+
+    t0 = time.perf_counter()
+    ex = explore(Model(small), keep_graph=True)
+    wall = time.perf_counter() - t0
+    assert 0 < ex.seconds <= wall
+    assert ex.stored_bytes == (sys.getsizeof(ex.index) + sum(sys.getsizeof(k) for k in ex.index)
+                               + len(ex.parent) * ex.parent.itemsize + len(ex.via) * ex.via.itemsize)
+    assert len(ex.parent) == len(ex.via) == ex.states == 150
+
+
+def test_the_memory_budget_is_on_the_heap_held_at_each_look(small, monkeypatch):
+    """A heap gauge that grows 1000 bytes per reading (its peak far above): the search stops at the first
+    look that sees at least max_memory bytes held, the 3rd, with the partial coverage the 3rd look of the
+    timeout test has."""
+    import verify.search as search
+
+    readings = itertools.count(1)
+    monkeypatch.setattr(search.tracemalloc, "get_traced_memory", lambda: (1000 * next(readings), 10 ** 12))
+    ex = explore(Model(small), Budget(max_memory=3000))
+    assert (ex.complete, ex.stopped_by) == (False, "max-memory")
+    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (23, 29, 9, 6)
