@@ -24,9 +24,11 @@ import contextlib
 import dataclasses
 import html
 import json
+import logging
 import math
 import os
 import re
+import signal
 import statistics
 import tempfile
 import threading
@@ -309,10 +311,11 @@ def run_on_dask(jobs: Sequence[Job], out: Path, scheduler: str, *, workers: int 
         target: object = scheduler
         if scheduler == "local":
             # No dashboard; the scheduler's HTTP server on a free loopback port (its default, 8787, warns
-            # when another cluster holds it).
-            target = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                                      dashboard_address=None,
-                                                      scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}))
+            # when another cluster holds it); errors logged, not the warnings of workers closed mid-walk.
+            with _workers_ignore_ctrl_c():
+                target = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                                          dashboard_address=None, silence_logs=logging.ERROR,
+                                                          scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}))
         try:
             client = stack.enter_context(Client(target, timeout=CONNECT_TIMEOUT_S, set_as_default=False))
         except (OSError, ValueError) as exc:  # refused, timed out, or not an address
@@ -338,6 +341,21 @@ def run_on_dask(jobs: Sequence[Job], out: Path, scheduler: str, *, workers: int 
             if progress:
                 progress(done / len(jobs))
     return [r for r in rows if r is not None], threads
+
+
+@contextlib.contextmanager
+def _workers_ignore_ctrl_c():
+    """SIGINT ignored while the local workers start, so that they inherit that (Python keeps an inherited
+    SIG_IGN): Ctrl-C interrupts the client alone, which closes them, instead of every worker printing
+    its own traceback."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 SAME_ON_WORKERS = ("python", "hexnet", "numpy", "matplotlib")
