@@ -164,3 +164,27 @@ def test_a_network_with_few_links_decodes_exactly():
         assert back.net.chans == s.net.chans
     ex = explore(Model(g))
     assert (ex.states, ex.transitions, ex.depth) == (4, 6, 1)
+
+
+def test_long_fifo_encodings_do_not_depend_on_how_tuples_are_shared(small):
+    """A state's key must be a function of its value: equal FIFO contents held as one shared tuple or as
+    equal copies encode alike (capacity 8, the marshal encoding)."""
+    from hexnet.semantics import NetState
+    from verify.model import ModelState
+
+    m = Model(_with_capacity(SMALL, 8))
+    compared = 0
+    for s in _reached(m, 40):
+        net = s.net
+        shared: dict = {}
+        one = tuple(shared.setdefault(c, c) for c in net.chans)  # equal contents: the same object
+        copies = tuple(tuple(list(c)) for c in net.chans)  # equal contents: distinct objects
+        held = [c for c in net.chans if c]
+        if len(set(held)) == len(held):
+            continue  # no two links hold the same messages
+        for chans in (one, copies):
+            twin = ModelState(NetState(net.regs, net.out, chans, net.phase, net.bump, net.mem, net.coalesced),
+                              s.ages)
+            assert m.encode(twin) == m.encode(s)
+        compared += 1
+    assert compared > 10
