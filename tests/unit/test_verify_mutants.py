@@ -320,3 +320,27 @@ def test_the_memory_budget_is_on_the_heap_held_at_each_look(small, monkeypatch):
     ex = explore(Model(small), Budget(max_memory=3000))
     assert (ex.complete, ex.stopped_by) == (False, "max-memory")
     assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (23, 29, 9, 6)
+
+
+def test_a_free_gait_that_may_repeat_a_leg_has_a_fair_cycle_never_recovering_the_other():
+    """The 2-leg corpus network in the free gait without its last-leg memory: a fair cycle recovers leg 1
+    again and again and never leg 0; the counterexample is a lasso (stem, then the cycle from event 40),
+    its cycle's events found back through the kept graph's index."""
+    from verify.check import Options, check
+
+    text = SMALL.read_text(encoding="utf-8")
+    gait = '      gait:\n        default: "wave"\n        choices:\n          ["wave", "free"]\n'
+    assert gait in text
+    text = text.replace(gait, gait.replace('"wave"', '"free"', 1) + "      remember_last: {default: false}\n")
+    v = check(hexnet.compile(hexnet.loads(text, "<free gait, remember_last false>")),
+              Options(properties=("every-leg-recovers",)))
+    (r,) = v.properties
+    assert (v.verdict, r.name, r.holds) == ("violated", "every-leg-recovers", False)
+    cex = r.counterexample.to_json()
+    assert (cex["text"], cex["detail"], cex["loop_start"]) == (
+        "leg 0 is recovered infinitely often", "a fair cycle never recovers leg 0", 40)
+    events = cex["events"]
+    assert len(events) == 61
+    cycle = events[cex["loop_start"] - 1:]
+    assert [e["group"] for e in cycle if e["kind"] == "advance"] == [[1]]
+    assert events[cex["loop_start"] - 2] == {**cycle[-1], "n": cex["loop_start"] - 1}  # it closes the loop
