@@ -89,8 +89,13 @@ def _options(options):
     return options
 
 
-def translate(graph: NetGraph, options=None) -> PromelaModel:
-    """Translate ``graph`` under ``options``; raises :class:`UsageError` for what is not covered."""
+def translate(graph: NetGraph, options=None, *, report_once: bool = True) -> PromelaModel:
+    """Translate ``graph`` under ``options``; raises :class:`UsageError` for what is not covered.
+
+    ``report_once=False`` asserts every property in every state, not only at its first violation found:
+    for ``pan -i``, which keeps searching for shorter trails to the same assertion (the once-only report
+    flags would hide them).
+    """
     options = _options(options)
     if options.mode is not Mode.ASYNC:
         raise UsageError("the Promela export covers async mode only (sync mode: use the native backend)")
@@ -101,12 +106,13 @@ def translate(graph: NetGraph, options=None) -> PromelaModel:
     if model.max_delay not in (0, None):
         raise UsageError("the Promela export covers async mode with max_delay 0 or unbounded; "
                          f"max_delay {model.max_delay} needs the native backend")
-    return _Writer(model, tuple(options.properties)).write()
+    return _Writer(model, tuple(options.properties), report_once).write()
 
 
 class _Writer:
-    def __init__(self, model: Model, wanted: tuple[str, ...]):
+    def __init__(self, model: Model, wanted: tuple[str, ...], report_once: bool = True):
         self.m = model
+        self.report_once = report_once
         self.sem = sem = model.sem
         self.g = model.graph
         self.L = sem.legs
@@ -464,24 +470,26 @@ class _Writer:
         w("inline check() {")
         for a, (name, text, _) in enumerate(self.asserts):
             f = self.flag[name]
+            # the report guard: the first violation found only, or (report_once off) every one
+            first, mark = (f"!reported[{f}] && ", f" reported[{f}] = 1;") if self.report_once else ("", "")
             if name == "bounded-fifo":
                 w(f"  /* {a}: bounded-fifo: no send finds its link's FIFO full */")
                 w(f"  if :: ovf != 0 -> printf(\"HX overflow %d\\n\", ovf - 1) :: else -> skip fi;")
-                w(f"  if :: ovf != 0 && !reported[{f}] -> reported[{f}] = 1;"
+                w(f"  if :: ovf != 0{' && ' + first[:-4] if first else ''} ->{mark}"
                   f" assert(hx[{a}] || REPLAY_ON || ovf == 0) /* bounded-fifo */")
                 w("     :: else -> skip fi;")
                 continue
             if name == "no-deadlock":
                 # Written out where check() is used, after it: NETEV is too long for an inline's body.
                 w(f"  /* {a}: no-deadlock: after check(), see NODEADLOCK */")
-                self.deadlock_check = (f"if :: !reported[{f}] && !NETEV -> reported[{f}] = 1;"
+                self.deadlock_check = (f"if :: {first}!NETEV ->{mark}"
                                        f" assert(hx[{a}] || REPLAY_ON || NETEV) /* no-deadlock */ :: else -> skip fi")
                 continue
             inv = next(c for c in self.m.inv.compiled if c.name == name and c.text == text)
             ok = self.expr(text, None)
             ok = f"!{ok}" if inv.never else ok
             w(f"  /* {a}: {name}: {'never' if inv.never else 'always'} {_c(text)} */")
-            w(f"  if :: !reported[{f}] && !({ok}) -> reported[{f}] = 1;"
+            w(f"  if :: {first}!({ok}) ->{mark}"
               f" assert(hx[{a}] || REPLAY_ON || {ok}) /* {name} */")
             w("     :: else -> skip fi;")
         w("  ovf = 0")

@@ -6,8 +6,15 @@ its stored states are exactly the native checker's without symmetry reduction,
 plus SPIN's start state, whichever properties are selected). ``pan -c0 -e`` keeps
 searching after an error and writes a trail per violated property; each trail is
 replayed with ``spin -t`` and its ``HX`` event markers are rebuilt into a native
-:class:`~verify.counterexample.Counterexample`. Trails come from a depth-first
-search, so they are valid but not shortest (the native backend's are).
+:class:`~verify.counterexample.Counterexample`. That search is depth first, so its
+trails are valid but not shortest; each violated property then gets a shortest one
+(the native backend's are breadth-first shortest) from a second pan, compiled with
+``-DREACH`` from a model asserting that property alone in every state, run with
+``pan -i`` (iterative shortening: after each error the depth bound drops below it,
+and REACH re-explores a state met again at a smaller depth, so the last trail is a
+shortest one) within the depth of the first trail. That costs one more compile per
+violated property. (``-DBFS`` would give shortest trails in one search, but it
+refuses the model's ``hidden`` scratch variables and report flags.)
 
 Budgets: ``timeout`` bounds the whole run (then every undecided property is
 ``None``); ``max_memory`` becomes pan's ``-DMEMLIM``; ``max_depth`` its ``-m``;
@@ -16,6 +23,7 @@ Budgets: ``timeout`` bounds the whole run (then every undecided property is
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import re
 import resource
@@ -29,7 +37,7 @@ from hexnet.errors import SemanticsError, UsageError
 from hexnet.graph import NetGraph
 from verify.check import BUILTIN_PROPERTIES, Options, PropertyResult, Verdict, overall
 from verify.counterexample import build
-from verify.promela import parse_trail, translate
+from verify.promela import PromelaModel, parse_trail, translate
 
 __all__ = ["check_spin", "SpinVerdict", "SPIN_FLAGS", "GCC_FLAGS", "PAN_FLAGS"]
 
@@ -44,6 +52,11 @@ PAN_FLAGS = ("-c0", "-e", "-E", "-n", "-w22")
 """Do not stop at an error and write a trail for each (the model reports each property once, so one trail per
 violated property; with ``Options.first_violation``: ``-c1``, stop at the first), no invalid-end-state check
 (no-deadlock is an assertion, in the native checker's sense), no unreached-code report, a 4M-slot hash table."""
+SHORTEST_GCC_FLAGS = ("-DREACH",)
+"""Added for the shortening run: a state met again at a smaller depth is explored again (what makes -i exact)."""
+SHORTEST_PAN_FLAGS = ("-i", "-E", "-n", "-w22")
+"""The shortening run: after each error pan lowers its depth bound below it and goes on (the trail file is
+rewritten each time, so the last one is the shortest); no end-state check or unreached-code report, as above."""
 DEFAULT_DEPTH = 1_000_000
 
 
@@ -74,7 +87,7 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     known = {i.name: (i.doc or "") for i in pm.model.inv.declared}
     known.update(BUILTIN_PROPERTIES)
     phases = {"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "search_cpu_s": 0.0,
-              "replay_s": 0.0}
+              "replay_s": 0.0, "shortest_s": 0.0}
     budget = options.budget
     deadline = None if budget.timeout is None else t0 + budget.timeout
     depth_limit = budget.max_depth if budget.max_depth is not None else DEFAULT_DEPTH
@@ -116,18 +129,26 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
             if "out of memory" in out or "reached -DMEMLIM" in out:
                 complete, stopped_by = False, "max-memory"
             t = time.perf_counter()
-            for number, kind, assertion in _errors(out):
+            depths: dict[str, int] = {}
+            for number, kind, assertion, at in _errors(out):
                 if kind != "assertion" or assertion is None:
                     disagreements.append(f"pan error {number} names no assertion of the model")
                     continue
                 trail = _run([spin, "-DREPLAY", "-t" if first else f"-t{number}", "model.pml"], tmp, deadline)
-                events, edge = parse_trail(pm, trail.stdout)
-                prop, text, detail = pm.asserts[assertion]
-                if prop == "bounded-fifo" and edge is not None:
-                    link = graph.edge(edge)
-                    text = f"{link.src} -> {link.dst} never holds more than {pm.model.sem.capacity} messages"
-                findings.setdefault(prop, (events, text, detail))
+                prop = pm.asserts[assertion][0]
+                if prop not in findings:
+                    findings[prop] = _finding(graph, pm, assertion, trail.stdout)
+                    depths[prop] = at
             phases["replay_s"] = time.perf_counter() - t
+            t = time.perf_counter()
+            for k, (prop, at) in enumerate(depths.items()):  # a shortest trail per violated property
+                flags = [*gcc_flags, *SHORTEST_GCC_FLAGS]
+                short = _shortest(graph, options, prop, at, os.path.join(tmp, f"shortest{k}"), deadline, flags)
+                if short is None:
+                    disagreements.append(f"{prop}: pan -i found no trail within the depth of the first one")
+                else:
+                    findings[prop] = short
+            phases["shortest_s"] = time.perf_counter() - t
         except _Timeout:
             complete, stopped_by = False, "timeout"
     results = []
@@ -157,6 +178,41 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
                        phases={k: round(v, 3) for k, v in phases.items()})
 
 
+def _finding(graph: NetGraph, pm: PromelaModel, assertion: int, replayed: str) -> tuple:
+    """(events, instance text, detail) of the trail ``spin -DREPLAY -t`` printed for assertion ``assertion``."""
+    events, edge = parse_trail(pm, replayed)
+    prop, text, detail = pm.asserts[assertion]
+    if prop == "bounded-fifo" and edge is not None:
+        link = graph.edge(edge)
+        text = f"{link.src} -> {link.dst} never holds more than {pm.model.sem.capacity} messages"
+    return events, text, detail
+
+
+def _shortest(graph: NetGraph, options: Options, prop: str, depth: int, tmp: str, deadline: float | None,
+              gcc_flags: list[str]) -> tuple | None:
+    """A shortest trail violating ``prop`` (``depth``: pan's depth of a known one), as :func:`_finding`'s tuple.
+
+    The model asserts ``prop`` alone, in every state (no once-only report flags, which would hide the shorter
+    violations ``pan -i`` looks for); None if pan found none, which cannot happen when ``depth`` is right.
+    """
+    spin, gcc = shutil.which("spin") or "spin", shutil.which("gcc") or "gcc"
+    pm = translate(graph, dataclasses.replace(options, properties=(prop,)), report_once=False)
+    os.mkdir(tmp)
+    with open(os.path.join(tmp, "model.pml"), "w", encoding="utf-8") as fh:
+        fh.write(pm.text)
+    for cmd in ([spin, *SPIN_FLAGS, "model.pml"], [gcc, *gcc_flags, "-o", "pan", "pan.c"]):
+        r = _run(cmd, tmp, deadline)
+        if r.returncode != 0:
+            raise UsageError(f"{cmd[0]} failed on the shortening model: {(r.stdout + r.stderr).strip()[:2000]}")
+    # Within the known trail's depth: the first error found is no deeper, and each one after it is shorter.
+    r = _run(["./pan", f"-m{depth + 1}", *SHORTEST_PAN_FLAGS], tmp, deadline)
+    errors = [e for e in _errors(r.stdout + r.stderr) if e[1] == "assertion" and e[2] is not None]
+    if not errors:
+        return None
+    trail = _run([spin, "-DREPLAY", "-t", "model.pml"], tmp, deadline)  # the last trail written: the shortest
+    return _finding(graph, pm, errors[-1][2], trail.stdout)
+
+
 @dataclass
 class SpinVerdict(Verdict):
     """A :class:`Verdict` whose JSON ``timing`` also splits SPIN's wall time: export, compile (spin -a and gcc),
@@ -178,19 +234,20 @@ def _assumptions(model) -> list[str]:
     return out
 
 
-_ERROR = re.compile(r"^pan:(\d+): (.*?)(?: \(at depth \d+\))?$", re.M)
+_ERROR = re.compile(r"^pan:(\d+): (.*?)(?: \(at depth (\d+)\))?$", re.M)
 
 
-def _errors(out: str) -> list[tuple[int, str, int | None]]:
-    """Each error pan reported: its trail number, ``assertion`` or ``deadlock``, and the assertion number."""
-    found: list[tuple[int, str, int | None]] = []
+def _errors(out: str) -> list[tuple[int, str, int | None, int]]:
+    """Each error pan reported: its trail number, ``assertion`` or ``deadlock``, the assertion number and
+    pan's depth of the error (0 if not printed)."""
+    found: list[tuple[int, str, int | None, int]] = []
     for m in _ERROR.finditer(out):
-        what = m.group(2)
+        what, at = m.group(2), int(m.group(3) or 0)
         if what.startswith("assertion violated"):
             tag = re.search(r"hx\[(\d+)\]", what)
-            found.append((int(m.group(1)), "assertion", int(tag.group(1)) if tag else None))
+            found.append((int(m.group(1)), "assertion", int(tag.group(1)) if tag else None, at))
         elif what.startswith("invalid end state"):
-            found.append((int(m.group(1)), "deadlock", None))
+            found.append((int(m.group(1)), "deadlock", None, at))
     return found
 
 

@@ -5,7 +5,9 @@ sense: some event other than a bump or a slip is possible) on the exported Prome
 checker decides them on ``hexnet.semantics``. Per model, pan is compiled once and searches all of them.
 Beyond verdicts, SPIN's stored states must be exactly the native checker's without symmetry reduction
 (SPIN has none) plus SPIN's own start state, and every SPIN trail must replay in the native model to a
-state that violates its property.
+state that violates its property and be a shortest one: as long as the native counterexample, which
+breadth-first search makes shortest (SPIN's come from ``pan -i`` on a ``-DREACH`` build, see
+:mod:`verify.spin`).
 
 ``bump-response``, ``every-leg-recovers`` and the gait properties are outside the export (see
 :mod:`verify.promela`): for the mutants whose expected property is one of them (no_bump_reflex,
@@ -71,9 +73,11 @@ def assert_agree(graph, props: tuple[str, ...], **options_) -> tuple:
     assert spin.states == expected_states + 1  # SPIN also stores the state before init's first step
     model = Model(graph, environment=options.environment, max_delay=options.max_delay, reduce=options.reduce,
                   symmetry=False)
+    lengths = {p.name: len(p.counterexample.steps) for p in native.properties if p.counterexample is not None}
     for p in spin.properties:
         if p.holds is False:
             assert_replays(model, p)
+            assert len(p.counterexample.steps) == lengths[p.name], p.name  # both shortest
     return native, spin
 
 
