@@ -188,3 +188,30 @@ def test_long_fifo_encodings_do_not_depend_on_how_tuples_are_shared(small):
             assert m.encode(twin) == m.encode(s)
         compared += 1
     assert compared > 10
+
+
+def test_gait_switching_is_explored_exactly(small):
+    """With gaits to switch to, the reduced model offers a switch only where the next advance could read it
+    (raise_legs placing, active, its group standing, the gait new); the unreduced one whenever it is not a
+    no-op. Either way the search sees exactly this many states."""
+    reduced = explore(Model(small, gaits=("wave", "free"), symmetry=False))
+    assert (reduced.states, reduced.transitions, reduced.depth) == (278, 479, 65)
+    plain = explore(Model(small, gaits=("wave", "free"), reduce=False, symmetry=False), Budget(max_depth=20))
+    assert (plain.states, plain.transitions, plain.frontier) == (1939, 8823, 370)
+    assert explore(Model(small)).states == 150  # no switching asked for
+    hexapod = hexnet.compile(hexnet.load(ROOT / "spec" / "hexapod.yaml"))  # four gaits: three switches each time
+    plain = explore(Model(hexapod, gaits=("wave", "tetrapod", "tripod", "free"), reduce=False, symmetry=False),
+                    Budget(max_depth=6))
+    assert (plain.states, plain.transitions, plain.frontier) == (526, 2542, 100)
+
+
+@pytest.mark.parametrize("env,expected", [
+    (Environment(), (150, 255, 62)),
+    (Environment(bumps=True, slips=False), (147, 249, 61)),
+    (Environment(bumps=False, slips=True), (141, 243, 62)),
+    (Environment(bumps=False, slips=False), (138, 237, 61)),
+    (Environment(guarded_slips=False), (457, 779, 67)),
+])
+def test_each_environment_event_is_explored_when_assumed(small, env, expected):
+    ex = explore(Model(small, environment=env))
+    assert (ex.states, ex.transitions, ex.depth) == expected
