@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 import hexnet
+from hexnet.semantics import EventKind
 from verify.model import Environment, Model
 from verify.search import Budget, Finding, explore
 
@@ -86,6 +87,10 @@ def test_a_cancelled_message_takes_its_age_with_it():
         for ev, t, overflow in m.successors(s):
             cancelled += bool(overflow)
             assert [len(a) for a in t.ages] == [len(t.net.chans[e]) for e in m._tracked]
+            # the links reported overflowed are exactly those whose FIFO lost a message it did not deliver
+            popped = ev.edge if ev.kind is EventKind.DELIVER else -1
+            assert overflow == [e for e in m._tracked
+                                if len(t.net.chans[e]) < len(s.net.chans[e]) - (e == popped)]
     assert cancelled
     ex = explore(Model(tiny, max_delay=1), Budget(max_depth=6))
     assert (ex.states, ex.transitions, ex.frontier) == (369, 750, 122)
