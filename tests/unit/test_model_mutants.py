@@ -220,3 +220,17 @@ def test_gait_switching_is_explored_exactly(small):
 def test_each_environment_event_is_explored_when_assumed(small, env, expected):
     ex = explore(Model(small, environment=env))
     assert (ex.states, ex.transitions, ex.depth) == expected
+
+
+def test_an_invariant_over_a_sliceable_behavior_keeps_it_in_the_model():
+    """step_leg has no discrete effect, so its links are sliced away, unless an invariant observes it: then
+    its links stay and the invariant is decided on its real activation (here it fails at depth 11)."""
+    text = SMALL.read_text(encoding="utf-8").replace("invariants:\n", (
+        'invariants:\n  - name: "step-leg-only-in-contact"\n    never: "active(step_leg[i]) and not contact(i)"\n'
+        '    for: "i in legs"\n'), 1)
+    m = Model(hexnet.compile(hexnet.loads(text, "<an invariant on step_leg>")))
+    assert len(m.relevant_edges) == len(Model(hexnet.compile(hexnet.load(SMALL))).relevant_edges) + 4
+    ex = explore(m)
+    assert (ex.states, ex.transitions, ex.depth) == (556, 1584, 79)
+    assert ex.findings["step-leg-only-in-contact"] == Finding(
+        "step-leg-only-in-contact", "active('step_leg[1]') and (not contact(1))", 23, 11)
