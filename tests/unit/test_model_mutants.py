@@ -234,3 +234,19 @@ def test_an_invariant_over_a_sliceable_behavior_keeps_it_in_the_model():
     assert (ex.states, ex.transitions, ex.depth) == (556, 1584, 79)
     assert ex.findings["step-leg-only-in-contact"] == Finding(
         "step-leg-only-in-contact", "active('step_leg[1]') and (not contact(1))", 23, 11)
+
+
+def test_a_model_keeps_its_mode_for_the_world_replay(small):
+    """verify.world_replay replays asynchronous counterexamples only: it reads the mode off the model."""
+    from hexnet.errors import UsageError
+    from hexnet.run import make_world
+    from hexnet.semantics import Mode
+    from hexnet.terrain import make_terrain
+    from verify.world_replay import replay_in_world
+
+    world = make_world("kinematic", small, make_terrain("flat", seed=0, size=(6.0, 3.0)))
+    assert Model(small).mode is Mode.ASYNC and Model(small, Mode.SYNC).mode is Mode.SYNC
+    played = replay_in_world(Model(small), [], world, settle_s=0.1)  # nothing to replay: it only settles
+    assert played.stuck is None and played.confirmed == []
+    with pytest.raises(UsageError, match="only asynchronous"):
+        replay_in_world(Model(small, Mode.SYNC), [], world)
