@@ -250,3 +250,38 @@ def test_a_model_keeps_its_mode_for_the_world_replay(small):
     assert played.stuck is None and played.confirmed == []
     with pytest.raises(UsageError, match="only asynchronous"):
         replay_in_world(Model(small, Mode.SYNC), [], world)
+
+
+def test_a_one_leg_network_with_a_single_tracked_link_is_checked():
+    """mini cut down to one leg and without its inhibit: three links, one of them tracked (raise_legs ->
+    free_leg[0]). Stuck at once, free and contact foot both active: exactly these findings, no crash."""
+    text = (ROOT / "tests" / "specs" / "mini.yaml").read_text(encoding="utf-8")
+    legs = "  legs: 6\n  adjacency: [[0, 1], [1, 2], [3, 4], [4, 5], [0, 3], [1, 4], [2, 5]]\n"
+    inhibit = '  - {from: "free_leg[i]", to: "contact_leg[i]", kind: inhibit, for: "i in legs"}\n'
+    assert legs in text and inhibit in text
+    text = text.replace(legs, "  legs: 1\n  adjacency: []\n").replace(inhibit, "")
+    text = text.replace("tripod: [[0, 2, 4], [1, 3, 5]]", "tripod: [[0]]")
+    m = Model(hexnet.compile(hexnet.loads(text, "<mini, one leg, no inhibit>")), max_delay=0)
+    assert (len(m.relevant_edges), len(m._tracked), len(m.sliced_edges)) == (3, 1, 0)
+    for s in _reached(m, 3):
+        assert m.decode(m.encode(s)).net == s.net
+    ex = explore(m)
+    assert (ex.states, ex.transitions) == (1, 0)
+    assert sorted(ex.findings) == ["cog-in-support", "free-contact-exclusive", "no-deadlock"]
+
+
+@pytest.mark.parametrize("capacity,depth,expected", [(7, 9, (141, 309, 52)), (8, 10, (224, 521, 83))])
+def test_full_fifos_of_the_largest_capacities_encode_exactly(small, capacity, depth, expected):
+    """With unbounded delay the 2-leg network fills a FIFO to capacity within a few steps: 7 messages still
+    take one byte (255 contents at most), 8 do not (the marshal encoding); either way every state decodes
+    back to itself."""
+    m = Model(_with_capacity(SMALL, capacity), max_delay=None)
+    full = 0
+    for s in _reached(m, depth + 1):
+        raw = m.encode(s)
+        assert m.encode(m.decode(raw)) == raw
+        assert [m.decode(raw).net.chans[e] for e in m.relevant_edges] == [s.net.chans[e] for e in m.relevant_edges]
+        full += any(len(c) == capacity and any(c) for c in s.net.chans)
+    assert full
+    ex = explore(Model(_with_capacity(SMALL, capacity), max_delay=None), Budget(max_depth=depth))
+    assert (ex.states, ex.transitions, ex.frontier) == expected
