@@ -29,14 +29,13 @@ from __future__ import annotations
 import dataclasses
 import math
 import time as _time
-import types
 from dataclasses import dataclass
 from typing import Protocol, Sequence
 
 from hexnet.errors import UsageError
 from hexnet.geometry import convex_hull, hull_margin
 from hexnet.spec.model import Geometry, GeometryKind, LegGeometry
-from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3
+from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3, fast_record
 
 __all__ = ["HeightField", "JointLimits", "ArticulatedLeg", "FrameLeg", "Kinematics", "KinematicWorld",
            "natural_height", "bench_ticks", "GRAVITY", "CONTACT_STIFFNESS", "LIFT_THRESHOLD"]
@@ -101,7 +100,7 @@ class ArticulatedLeg:
     """
 
     __slots__ = ("hx", "hy", "side", "coxa", "femur", "tibia", "limits", "_ylo", "_yhi", "_hlo", "_hhi",
-                 "_klo", "_khi", "_ff_tt", "_2ft", "_tol")
+                 "_klo", "_khi", "_ff_tt", "_2ft", "_tol", "_ik")
 
     def __init__(self, hip: tuple[float, float], leg: LegGeometry, limits: JointLimits = JointLimits()):
         self.hx, self.hy = float(hip[0]), float(hip[1])
@@ -119,6 +118,9 @@ class ArticulatedLeg:
         # The limits widened by the rounding tolerance: (yaw lo, yaw hi, knee lo, knee hi, hip lo, hip hi).
         self._tol = (self._ylo - _TOL, self._yhi + _TOL, self._klo - _TOL, self._khi + _TOL, self._hlo - _TOL,
                      self._hhi + _TOL)
+        # What ik reads on every call, in one tuple: unpacking it is cheaper than a dozen attribute loads.
+        self._ik = (self.side, self.hx, self.hy, self.coxa, self._ff_tt, self._2ft, self._klo, self._khi,
+                    self._hlo, self._hhi, self.femur, self.tibia)
 
     def fk(self, joints: Sequence[float]) -> Vec3:
         """The foot position (body frame) for joint angles ``(yaw, hip, knee)``."""
@@ -135,10 +137,10 @@ class ArticulatedLeg:
         for the distance, then the hip pitch for the direction): a nearby feasible pose, not
         the exact closest point, and ``reachable`` is False.
         """
-        s = self.side
-        dx = foot[0] - self.hx
-        dy = foot[1] - self.hy
-        z = foot[2]
+        s, hx, hy, coxa, ff_tt, two_ft, klo, khi, hlo, hhi, femur, tibia = self._ik
+        fx, fy, z = foot
+        dx = fx - hx
+        dy = fy - hy
         ok = True
         tol = self._tol  # the limits widened by the rounding tolerance, read where a limit is met
         # Yaw: the outward direction (-s sin q1, s cos q1) points at (dx, dy); a foot tucked behind
@@ -156,9 +158,9 @@ class ArticulatedLeg:
             q1 = self._ylo if q1 < self._ylo else self._yhi
             r = s * (dy * _cos(q1) - dx * _sin(q1))  # the target projected on the clamped plane
         # Knee from the hip-to-foot distance in the leg plane (law of cosines).
-        u = r - self.coxa
+        u = r - coxa
         d2 = u * u + z * z
-        c3 = (d2 - self._ff_tt) / self._2ft
+        c3 = (d2 - ff_tt) / two_ft
         if c3 > 1.0:
             if c3 > 1.0 + _TOL:
                 ok = False
@@ -168,26 +170,26 @@ class ArticulatedLeg:
                 ok = False
             c3 = -1.0
         q3 = _acos(c3)
-        if q3 < self._klo:
+        if q3 < klo:
             if q3 < tol[2]:
                 ok = False
-            q3 = self._klo
-        elif q3 > self._khi:
+            q3 = klo
+        elif q3 > khi:
             if q3 > tol[3]:
                 ok = False
-            q3 = self._khi
+            q3 = khi
         # Hip pitch: the direction to the foot plus the knee's angular offset.
-        q2 = _atan2(z, u) + _atan2(self.tibia * _sin(q3), self.femur + self.tibia * _cos(q3))
+        q2 = _atan2(z, u) + _atan2(tibia * _sin(q3), femur + tibia * _cos(q3))
         if q2 > _PI:
             q2 -= _TWO_PI
-        if q2 < self._hlo:
+        if q2 < hlo:
             if q2 < tol[4]:
                 ok = False
-            q2 = self._hlo
-        elif q2 > self._hhi:
+            q2 = hlo
+        elif q2 > hhi:
             if q2 > tol[5]:
                 ok = False
-            q2 = self._hhi
+            q2 = hhi
         return (q1, q2, q3), ok
 
 
@@ -990,60 +992,10 @@ class KinematicWorld:
         return _sensors(self._time, tuple(legs), body)
 
 
-def _fast_record(cls, names: tuple[str, ...]):
-    """A constructor of the frozen slotted dataclass ``cls`` that fills its slots directly: about
-    twice as fast as the dataclass's ``__init__`` (the world builds these every tick). Falls back
-    to the class itself unless it is exactly the record this module was written against (fields
-    ``names`` in that order, no ``__post_init__``, plain slots)."""
-    if (tuple(f.name for f in dataclasses.fields(cls)) != names or hasattr(cls, "__post_init__")
-            or not all(isinstance(cls.__dict__.get(n), types.MemberDescriptorType) for n in names)):
-        return cls
-    setters = tuple(cls.__dict__[n].__set__ for n in names)
-    new = object.__new__
-    if len(names) == 8:
-        s0, s1, s2, s3, s4, s5, s6, s7 = setters
-
-        def make8(a0, a1, a2, a3, a4, a5, a6, a7):
-            o = new(cls)
-            s0(o, a0)
-            s1(o, a1)
-            s2(o, a2)
-            s3(o, a3)
-            s4(o, a4)
-            s5(o, a5)
-            s6(o, a6)
-            s7(o, a7)
-            return o
-        return make8
-    if len(names) == 5:
-        s0, s1, s2, s3, s4 = setters
-
-        def make5(a0, a1, a2, a3, a4):
-            o = new(cls)
-            s0(o, a0)
-            s1(o, a1)
-            s2(o, a2)
-            s3(o, a3)
-            s4(o, a4)
-            return o
-        return make5
-    if len(names) == 3:
-        s0, s1, s2 = setters
-
-        def make3(a0, a1, a2):
-            o = new(cls)
-            s0(o, a0)
-            s1(o, a1)
-            s2(o, a2)
-            return o
-        return make3
-    return cls
-
-
-_leg_sensors = _fast_record(LegSensors, ("joints", "foot", "foot_world", "force", "contact", "bump", "at_limit",
+_leg_sensors = fast_record(LegSensors, ("joints", "foot", "foot_world", "force", "contact", "bump", "at_limit",
                                          "clearance"))
-_body_sensors = _fast_record(BodySensors, ("position", "roll", "pitch", "margin", "tipped"))
-_sensors = _fast_record(Sensors, ("time", "legs", "body"))
+_body_sensors = fast_record(BodySensors, ("position", "roll", "pitch", "margin", "tipped"))
+_sensors = fast_record(Sensors, ("time", "legs", "body"))
 
 
 # -- benchmark ------------------------------------------------------------------------------------

@@ -22,6 +22,10 @@ from hexnet.runtime import Executor, MonitorRecord
 from hexnet.semantics import Mode, RaiseMemory
 from hexnet.trace import Tick, Trace
 from hexnet.vocabulary import FREE_GAIT, Phase
+from hexnet.world import fast_record
+
+_tick = fast_record(Tick, ("t", "body", "pitch", "roll", "feet", "phase", "contact", "margin", "gait", "events",
+                           "bumps"))
 
 __all__ = ["RunResult", "simulate", "make_world", "write_outputs", "WORLDS"]
 
@@ -143,6 +147,7 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
     last_x = start
     texts: dict = {}  # Event -> its description (events are values that recur)
     last_phase, phase_ints = None, ()
+    contacts: dict[tuple[bool, ...], tuple[bool, ...]] = {}  # one tuple per contact pattern, shared by the ticks
 
     def describe(e) -> str:
         text = texts.get(e)
@@ -198,10 +203,12 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
             if phase is not last_phase:
                 last_phase, phase_ints = phase, tuple([int(p) for p in phase])
             legs = s.legs
-            trace.append(Tick(ex.time, s.body.position, s.body.pitch, s.body.roll,
-                              tuple([leg.foot_world for leg in legs]), phase_ints,
-                              tuple([leg.contact for leg in legs]), s.body.margin, _gait_of(ex),
-                              tuple([describe(e) for e in ex.events]) if ex.events else (), tuple(ex.bumps_now)))
+            contact = tuple([leg.contact for leg in legs])
+            contact = contacts.setdefault(contact, contact)
+            body = s.body
+            trace.append(_tick(ex.time, body.position, body.pitch, body.roll, tuple([leg.foot_world for leg in legs]),
+                               phase_ints, contact, body.margin, _gait_of(ex),
+                               tuple([describe(e) for e in ex.events]) if ex.events else (), tuple(ex.bumps_now)))
             if progress is not None and n % 200 == 0:
                 progress((n + 1) / n_ticks)
             if s.body.tipped:

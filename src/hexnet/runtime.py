@@ -170,6 +170,8 @@ class Executor:
         # a tick in which no event happened reuses them instead of asking the semantics again.
         self._cand_state: NetState | None = None
         self._cand: list[tuple[tuple[Percept, Callable[[LegSensors], bool]], ...] | None] = [None] * graph.legs
+        self._cands_by_id: dict[int, tuple[NetState, list]] = {}  # the above per state seen (see _candidates)
+        self._swinging_for: tuple = (None, ())
         self._idle_raisers: NetState | None = None  # a state in which no raiser can advance
         self._plan_acts: tuple[bool, ...] | None = None
         self._ups: tuple[bool, ...] = ()  # per leg: a free_leg behavior drives it
@@ -182,7 +184,8 @@ class Executor:
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
         # A frame walker's free frame is carried by the frames' translation, which move_body drives.
         self._frame_walker = self.geometry.kind is GeometryKind.FRAME_WALKER
-        self._fronts_for: tuple = (None, self._fronts)  # (pitch, roll) -> levelled swing targets
+        # (pitch, roll) -> levelled swing targets, or (None and) the sensors and phases to compute them from
+        self._fronts_for: tuple = (None, self._fronts, None, None)
         self._slopes_for: tuple = ((), (0.0, 0.0))  # (supporting feet's world positions, their plane's slopes)
         # Lever arms of roll and pitch increments: the farthest foot's reach from the body's centre.
         self._reach_x = max(abs(h[0]) for h in self._homes) + self.geometry.stride / 2 or 1.0
@@ -192,6 +195,8 @@ class Executor:
         # Events are immutable values: the ones the executor applies again and again are made once.
         self._deliveries = tuple(Event.deliver(e) for e in range(self.sem.n_edges))
         self._senses: dict[tuple[Percept, int], Event] = {}
+        self._strokes = {k: Event.sense(Percept.STROKE_DONE, node=self.sem.node_ids[k]) for k in self.sem.movers}
+        self._made: dict[tuple, Event] = {}  # advance and set_gait events, made once per (kind, node, argument)
         self._steps: dict[tuple[NetState, Event], NetState] = {}  # memo of the semantics' step
         self._by_id: dict[int, tuple[NetState, dict]] = {}  # the same memo by identity (see _successor)
         self._blocked_for: tuple = (None, None, ([], [], []))  # (sensors, phases, _limits) last computed
@@ -225,7 +230,7 @@ class Executor:
         if name == "gait":
             for k in nodes:
                 if k in self.sem.raisers:
-                    self.apply(Event.set_gait(self.sem.node_ids[k], str(value)))
+                    self.apply(self._event(Event.set_gait, self.sem.node_ids[k], str(value)))
 
     # -- discrete part: all through the semantics -------------------------------------------------
     def apply(self, event: Event) -> None:
@@ -362,6 +367,14 @@ class Executor:
         """
         return not self.unread_percepts() and foothold_may_give_way(self.sem, self.state, self.acts, leg)
 
+    def _event(self, make: Callable[[str, object], Event], node: str, arg) -> Event:
+        """``make(node, arg)``, made once: the same event object lets the step memo answer by identity."""
+        key = (make, node, arg)
+        e = self._made.get(key)
+        if e is None:
+            e = self._made[key] = make(node, arg)
+        return e
+
     def _sense_event(self, p: Percept, leg: int) -> Event:
         e = self._senses.get((p, leg))
         if e is None:
@@ -372,8 +385,15 @@ class Executor:
         """The percepts the semantics makes possible on ``leg`` now, in :data:`_SENSED` order, with their tests."""
         state = self.state
         if state is not self._cand_state:
+            # A walk revisits its states, mostly as the step memo's own objects: their candidates are
+            # kept by identity (the entry holds the state, so its id is not reused meanwhile).
             self._cand_state = state
-            self._cand = [None] * self.sem.legs
+            known = self._cands_by_id.get(id(state))
+            if known is None or known[0] is not state:
+                if len(self._cands_by_id) >= STEP_MEMO:
+                    self._cands_by_id.clear()
+                known = self._cands_by_id[id(state)] = (state, [None] * self.sem.legs)
+            self._cand = known[1]
         c = self._cand[leg]
         if c is None:
             possible = self.sem.leg_percepts(state, self.acts, leg)
@@ -413,7 +433,7 @@ class Executor:
         state, acts = self.state, self.acts
         for k in sem.movers:
             if acts[k] and not state.mem[k].moved and self.world_may_move() and self._stroke_done(k, s):  # type: ignore[union-attr]
-                self.apply(Event.sense(Percept.STROKE_DONE, node=sem.node_ids[k]))
+                self.apply(self._strokes[k])
                 applied = True
         return self._advance_raisers(s) or applied
 
@@ -440,7 +460,7 @@ class Executor:
         advanced = False
         for k in sem.raisers:
             groups = sem._advance_candidates(self.state, self.acts, k)
-            events = [Event.advance(sem.node_ids[k], g) for g in groups]
+            events = [self._event(Event.advance, sem.node_ids[k], g) for g in groups]
             if events:
                 self.apply(self._choose(events, s))
                 advanced = True
@@ -522,18 +542,46 @@ class Executor:
         """
         body = s.body
         key = (body.pitch, body.roll)
-        if self._fronts_for[0] == key:
-            return self._fronts_for[1]
-        if abs(body.pitch) < 1e-9:
-            fronts = self._fronts
-        else:
-            cp, sp, cr, sr = math.cos(body.pitch), math.sin(body.pitch), math.cos(body.roll), math.sin(body.roll)
-            phase = self.state.phase
-            zs = [L.foot[2] for leg, L in enumerate(s.legs) if phase[leg] is Phase.SUPPORT]
-            z = sum(zs) / len(zs) if zs else -self.geometry.stride
-            fronts = tuple((f - sp * sr * h[1] - sp * cr * z) / cp for f, h in zip(self._fronts, self._homes))
-        self._fronts_for = (key, fronts)
+        known = self._fronts_for
+        if known[0] == key:
+            if known[1] is None:  # noted by _note_fronts: made now from what they were noted with
+                fronts = self._fronts_of(known[2], known[3])
+                self._fronts_for = (known[0], fronts, None, None)
+                return fronts
+            return known[1]
+        fronts = self._fronts_of(s, self.state.phase)
+        self._fronts_for = (key, fronts, None, None)
         return fronts
+
+    def _note_fronts(self, s: Sensors) -> None:
+        """What :meth:`_levelled_fronts` would leave remembered, for a tick that does not read them.
+
+        The remembered targets are only made when a later tick asks for them with the same key:
+        the same targets, from the same sensors and phases, as making them now.
+        """
+        body = s.body
+        key = (body.pitch, body.roll)
+        if self._fronts_for[0] != key:
+            self._fronts_for = (key, None, s, self.state.phase)
+
+    def _fronts_of(self, s: Sensors, phase: tuple[Phase, ...]) -> tuple[float, ...]:
+        body = s.body
+        if abs(body.pitch) < 1e-9:
+            return self._fronts
+        cp, sp, cr, sr = math.cos(body.pitch), math.sin(body.pitch), math.cos(body.roll), math.sin(body.roll)
+        zs = [L.foot[2] for leg, L in enumerate(s.legs) if phase[leg] is Phase.SUPPORT]
+        z = sum(zs) / len(zs) if zs else -self.geometry.stride
+        return tuple((f - sp * sr * h[1] - sp * cr * z) / cp for f, h in zip(self._fronts, self._homes))
+
+    def _swinging(self) -> tuple[int, ...]:
+        """The free legs not bumped (the ones move_legs swings), per state."""
+        state = self.state
+        known = self._swinging_for
+        if known[0] is not state:
+            phase, bump = state.phase, state.bump
+            known = self._swinging_for = (state, tuple(
+                [leg for leg in range(self.sem.legs) if phase[leg] is Phase.FREE and not bump[leg]]))
+        return known[1]
 
     def _unweave(self, s: Sensors) -> None:
         """A supporting leg at its limit: take one free-gait step (it moves the most limiting leg), then resume.
@@ -550,10 +598,10 @@ class Executor:
             if blocked and self.resume_gait is None and (m.pending_gait or m.gait) != FREE_GAIT:
                 self.resume_gait = m.pending_gait or m.gait
                 self.free_steps += 1
-                self.apply(Event.set_gait(self.sem.node_ids[k], FREE_GAIT))
+                self.apply(self._event(Event.set_gait, self.sem.node_ids[k], FREE_GAIT))
             elif self.resume_gait is not None and m.gait == FREE_GAIT and m.pending_gait is None \
                     and m.group and not blocked:
-                self.apply(Event.set_gait(self.sem.node_ids[k], self.resume_gait))
+                self.apply(self._event(Event.set_gait, self.sem.node_ids[k], self.resume_gait))
                 self.resume_gait = None
 
     def _choose(self, events: list[Event], s: Sensors) -> Event:
@@ -592,7 +640,7 @@ class Executor:
             self._was_up = ups
         if self._moving and not was_moving and not any(self.state.mem[k].moved for k in self.sem.movers):  # type: ignore[union-attr]
             self.move_start_x = s.body.position[0]
-        ctx = _Ctx(self, s, self.dt, self.feet, 0.0, [])
+        ctx = _Ctx(self, s, self.dt, self.feet, 0.0, [], None)
         for fn, k in self._plan:
             fn(ctx, k)
         for leg in self._idle:
@@ -730,29 +778,33 @@ def _translate_free_frame(ctx: _Ctx, speed: float) -> None:
     supporting one reaches the back. A frame walker has no move_legs: nothing else moves it.
     """
     ex = ctx.ex
-    phase, bump = ex.state.phase, ex.state.bump
+    swinging = ex._swinging()
+    if not swinging:
+        ex._note_fronts(ctx.sensors)
+        return
     fronts = ex._levelled_fronts(ctx.sensors)
     step = speed * ctx.dt
-    for leg in range(ex.sem.legs):
-        if phase[leg] is Phase.FREE and not bump[leg]:
-            foot = ctx.feet[leg]
-            foot[0] = min(fronts[leg], foot[0] + step)
+    for leg in swinging:
+        foot = ctx.feet[leg]
+        foot[0] = min(fronts[leg], foot[0] + step)
 
 
 @action("move_legs")
 def _move_legs(ctx: _Ctx, k: int) -> None:
     ex = ctx.ex
-    phase, bump = ex.state.phase, ex.state.bump
+    swinging = ex._swinging()
+    if not swinging:
+        ex._note_fronts(ctx.sensors)
+        return
     fronts = ex._levelled_fronts(ctx.sensors)
-    for leg in range(ex.sem.legs):
-        if phase[leg] is Phase.FREE and not bump[leg]:
-            front = fronts[leg]
-            step = ex.param(k, "swing_speed") * 3 * ctx.dt
-            foot = ctx.feet[leg]
-            x = foot[0]
-            foot[0] = min(front, x + step) if x < front else max(front, x - step)
-            y, home = foot[1], ex._homes[leg][1]  # back to the tread line
-            foot[1] = min(home, y + step) if y < home else max(home, y - step)
+    for leg in swinging:
+        front = fronts[leg]
+        step = ex.param(k, "swing_speed") * 3 * ctx.dt
+        foot = ctx.feet[leg]
+        x = foot[0]
+        foot[0] = min(front, x + step) if x < front else max(front, x - step)
+        y, home = foot[1], ex._homes[leg][1]  # back to the tread line
+        foot[1] = min(home, y + step) if y < home else max(home, y - step)
 
 
 def _posture(ctx: _Ctx, k: int, axis: str) -> None:

@@ -46,48 +46,57 @@ class Tick:
         """``json.dumps(self.to_json(), sort_keys=True)``, byte for byte, without building the dict.
 
         Written out by hand because a long run writes tens of thousands of ticks; a test holds
-        it to the ``json`` module's output. ``cache`` (a dict shared by the lines of one trace)
-        remembers how each foot position tuple, contact and phase pattern was spelled.
+        it to the ``json`` module's output. Floats are spelled as :func:`_spell4` does, inline;
+        a value outside its fast path (an int, inf, nan, a huge value) sends the whole line to
+        ``json`` itself. ``cache`` (a dict shared by the lines of one trace) remembers how each
+        foot position tuple and each contact, phase, bump, event and gait pattern was spelled.
         """
-        body, feet = self.body, self.feet
-        spell = _spell4
-        nums = [spell(v) for v in (*body, self.margin, self.pitch, self.roll)]
-        nums.append(_spell3(self.t))
-        for f in feet:
-            # A foot that has not moved is often the very tuple of the tick before: spelled once.
-            seen = cache.get(id(f)) if cache is not None else None
-            if seen is not None and seen[0] is f:
-                nums.extend(seen[1])
-                continue
-            text = [spell(v) for v in f]
-            if cache is not None:
-                cache[id(f)] = (f, text)  # keeps f alive, so its id is not reused meanwhile
-            nums.extend(text)
-        if "n" in "".join(nums):  # inf or nan: json spells them differently
+        if cache is None:
+            cache = {}
+        nums = []
+        add = nums.append
+        x, y, z = self.body
+        for v in (x, y, z, self.margin, self.pitch, self.roll):
+            if type(v) is float and -1e11 < v < 1e11:
+                text = ("%.4f" % v).rstrip("0")
+                add(text + "0" if text[-1] == "." else text)
+            else:
+                return json.dumps(self.to_json(), sort_keys=True)
+        t = self.t
+        if type(t) is float and -1e11 < t < 1e11:
+            text = ("%.3f" % t).rstrip("0")
+            t_text = text + "0" if text[-1] == "." else text
+        else:
             return json.dumps(self.to_json(), sort_keys=True)
-        template = _TEMPLATES.get(len(feet))
-        if template is None:
-            legs = ", ".join(["[%s, %s, %s]"] * len(feet))
-            template = _TEMPLATES[len(feet)] = (
-                '{"body": [%s, %s, %s], "bumps": [%s], "contact": [%s], "events": [%s], "feet": [' + legs
-                + '], "gait": %s, "margin": %s, "phase": [%s], "pitch": %s, "roll": %s, "t": %s}')
-        # Contact and phase patterns recur from tick to tick: spelled once per trace (keyed by value,
+        feet = []
+        for f in self.feet:
+            # A foot that has not moved is often the very tuple of the tick before: spelled once.
+            seen = cache.get(id(f))
+            if seen is not None and seen[0] is f:
+                feet.append(seen[1])
+                continue
+            spelled = []
+            for v in f:
+                if type(v) is float and -1e11 < v < 1e11:
+                    text = ("%.4f" % v).rstrip("0")
+                    spelled.append(text + "0" if text[-1] == "." else text)
+                else:
+                    return json.dumps(self.to_json(), sort_keys=True)
+            text = "[" + ", ".join(spelled) + "]"
+            cache[id(f)] = (f, text)  # keeps f alive, so its id is not reused meanwhile
+            feet.append(text)
+        # The other fields' patterns recur from tick to tick: spelled once per trace (keyed by value,
         # under a tag so they cannot meet a foot's id).
-        contact, phase = self.contact, self.phase
-        contact_text = cache.get(("contact", contact)) if cache is not None else None
-        if contact_text is None:
-            contact_text = ", ".join(["1" if c else "0" for c in contact])
-            if cache is not None:
-                cache[("contact", contact)] = contact_text
-        phase_text = cache.get(("phase", phase)) if cache is not None else None
-        if phase_text is None:
-            phase_text = ", ".join([str(int(p)) for p in phase])
-            if cache is not None:
-                cache[("phase", phase)] = phase_text
-        return template % (nums[0], nums[1], nums[2],
-                           ", ".join([str(int(b)) for b in self.bumps]) if self.bumps else "", contact_text,
-                           ", ".join(map(_quote, self.events)) if self.events else "", *nums[7:], _quote(self.gait),
-                           nums[3], phase_text, nums[4], nums[5], nums[6])
+        key = ("rest", self.bumps, self.contact, self.events, self.gait, self.phase)
+        rest = cache.get(key)
+        if rest is None:
+            rest = cache[key] = (
+                ", ".join([str(int(b)) for b in self.bumps]), ", ".join(["1" if c else "0" for c in self.contact]),
+                ", ".join(map(_quote, self.events)), _quote(self.gait), ", ".join([str(int(p)) for p in self.phase]))
+        return ('{"body": [%s, %s, %s], "bumps": [%s], "contact": [%s], "events": [%s], "feet": [%s], "gait": %s, '
+                '"margin": %s, "phase": [%s], "pitch": %s, "roll": %s, "t": %s}'
+                % (nums[0], nums[1], nums[2], rest[0], rest[1], rest[2], ", ".join(feet), rest[3], nums[3], rest[4],
+                   nums[4], nums[5], t_text))
 
     @staticmethod
     def from_json(d: dict) -> Tick:
@@ -122,9 +131,6 @@ class Trace:
 
     def times(self) -> list[float]:
         return [k.t for k in self.ticks]
-
-
-_TEMPLATES: dict[int, str] = {}
 
 
 def _spell4(v) -> str:

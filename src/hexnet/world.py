@@ -16,6 +16,7 @@ adjust every leg's reference).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
@@ -94,3 +95,27 @@ class World(Protocol):
     def step(self, dt: float) -> Sensors:
         """Advance by ``dt`` seconds (a world may integrate finer inside) and return the new sensors."""
         ...
+
+
+def fast_record(cls: type, names: tuple[str, ...]):
+    """A constructor of the frozen slotted dataclass ``cls`` (positional, fields ``names`` in order)
+    about four times as fast as the dataclass's ``__init__`` (a world builds eight a tick, a run one
+    :class:`hexnet.trace.Tick`).
+
+    A frozen dataclass's ``__init__`` fills each slot through ``object.__setattr__``. This builds the
+    record as an instance of an unfrozen twin class with the same slots, whose ``__init__`` stores
+    them as plain attributes (the interpreter's fastest store), then makes it a ``cls`` by
+    ``__class__`` assignment (allowed: the layouts are the same): an ordinary, frozen ``cls``.
+    Falls back to the class itself unless ``cls`` is exactly the record its caller was written
+    against (fields ``names`` in that order, no ``__post_init__``, plain slots, no base class).
+    """
+    if (tuple(f.name for f in dataclasses.fields(cls)) != names or hasattr(cls, "__post_init__")
+            or tuple(getattr(cls, "__slots__", ())) != names or cls.__bases__ != (object,)):
+        return cls
+    args = ", ".join(names)
+    src = (f"def __init__(self, {args}):\n"
+           + "".join(f"    self.{n} = {n}\n" for n in names)
+           + "    self.__class__ = cls\n")
+    scope: dict = {"cls": cls}
+    exec(src, scope)  # noqa: S102 -- generated from the field names checked above, as dataclasses does
+    return type(f"_{cls.__name__}Twin", (object,), {"__slots__": names, "__init__": scope["__init__"]})
