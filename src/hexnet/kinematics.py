@@ -395,6 +395,8 @@ class KinematicWorld:
         self._n = n = len(geometry.hips)
         self.dt_inner = dt_inner
         self.bump_force = float(bump_force)
+        self._bump_src: list[float] | None = None  # the command's per-leg thresholds, by identity
+        self._bump_at = [self.bump_force] * n
         self.default_foot_speed = float(default_foot_speed)
         self.stiffness = float(contact_stiffness)
         self.probe = float(probe)
@@ -468,6 +470,12 @@ class KinematicWorld:
             self._speeds = [float(v) if v > 0 else 0.0 for v in speeds]
         else:
             self._speeds = [self.default_foot_speed] * n
+        bumps = command.bump_force
+        if bumps is not self._bump_src:
+            if bumps and len(bumps) != n:
+                raise UsageError(f"the command has {len(bumps)} bump thresholds for {n} legs")
+            self._bump_src = bumps
+            self._bump_at = [float(v) for v in bumps] if bumps else [self.bump_force] * n
 
     def crumble(self, leg: int, drop: float = 0.01) -> bool:
         """The foothold under a planted foot gives way (a fault): the foot loses its hold and contact.
@@ -655,9 +663,10 @@ class KinematicWorld:
         self._loads()
         if m < 0 or len(support) < 3:
             self._tipped = True
-        # Vertical bumps: the terrain refused more than bump_force of penetration this step.
+        # Vertical bumps: the terrain refused more than the leg's bump_force of penetration this step.
+        bump_at = self._bump_at
         for i in range(n):
-            if press[i] > self.bump_force:
+            if press[i] > bump_at[i]:
                 self._bump[i] = True
 
     def _move_body(self, d: float, support: list[int]) -> bool:

@@ -180,6 +180,7 @@ class Executor:
         self._plans: dict[tuple[bool, ...], tuple] = {}  # the above per activations seen
         self._moving = False
         self._pcache: list[dict[str, object]] = [{} for _ in graph.nodes]
+        self._bump_forces = self._leg_bump_forces()
         self._homes = tuple(self.geometry.foot(leg) for leg in range(graph.legs))
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
         # A frame walker's free frame is carried by the frames' translation, which move_body drives.
@@ -219,6 +220,18 @@ class Executor:
         cache[name] = value
         return value  # type: ignore[return-value]
 
+    def _leg_bump_forces(self) -> list[float]:
+        """Each leg's free_leg ``bump_force`` (N), handed to the world with every command.
+
+        A new list when one changes, so a world can keep its thresholds while the list is the
+        same object; empty (the world's default) for a network without free_leg.
+        """
+        by_leg = {self._legs_of[k]: self.param(k, "bump_force") for k, kind in enumerate(self._kinds)
+                  if kind == "free_leg"}
+        if not by_leg:
+            return []
+        return [by_leg.get(leg, DEFAULTS["bump_force"]) for leg in range(self.graph.legs)]
+
     def set_param(self, target: str, name: str, value) -> None:
         """Set ``name`` on a behavior instance (``free_leg[2]``) or on every instance of a behavior (``free_leg``)."""
         nodes = [k for k, n in enumerate(self.graph.nodes) if n.id == target or n.name == target]
@@ -227,6 +240,8 @@ class Executor:
         for k in nodes:
             self.params[k][name] = value
             self._pcache[k].pop(name, None)
+        if name == "bump_force":
+            self._bump_forces = self._leg_bump_forces()
         if name == "gait":
             for k in nodes:
                 if k in self.sem.raisers:
@@ -648,7 +663,7 @@ class Executor:
             if L.contact:  # a planted foot nothing drives stays planted: posture must not lift it
                 self.feet[leg][2] = L.foot[2]
         self.body_speed = ctx.body_speed
-        self.world.command(Command(list(map(tuple, self.feet)), ctx.body_speed, ctx.foot_speed))
+        self.world.command(Command(list(map(tuple, self.feet)), ctx.body_speed, ctx.foot_speed, self._bump_forces))
         x0 = s.body.position[0]
         self.sensors = s = self.world.step(self.dt)
         self.time += self.dt

@@ -75,6 +75,10 @@ class Command:
     body_speed: float = 0.0
     foot_speed: list[float] = field(default_factory=list)
     """Per-leg limit on how fast a foot may move towards its target (m/s); empty: the world's default."""
+    bump_force: list[float] = field(default_factory=list)
+    """Per-leg contact force above which a swinging foot's touch is a bump (N): each leg's
+    free_leg ``bump_force``, which planners may change. Empty: the world's default. A world may
+    keep the thresholds while the executor hands it the same list object."""
 
 
 @runtime_checkable

@@ -169,8 +169,10 @@ class Sim2dWorld:
         self.geometry, self.terrain = geometry, terrain
         self.dt_inner = float(dt_inner)
         self.bump_force = float(bump_force)
+        self._bump_src: list[float] | None = None  # the command's per-leg thresholds, by identity
         self.default_foot_speed = float(default_foot_speed)
         n = self._n = len(geometry.hips)
+        self._bump_at = [self.bump_force] * n
         leg_geo = geometry.leg
         if torque is None:
             torque = leg_geo.max_torque if leg_geo.max_torque is not None else default_torque(geometry)
@@ -284,6 +286,12 @@ class Sim2dWorld:
             self._speeds = [float(v) if v > 0 else 0.0 for v in speeds]
         else:
             self._speeds = [self.default_foot_speed] * n
+        bumps = command.bump_force
+        if bumps is not self._bump_src:
+            if bumps and len(bumps) != n:
+                raise UsageError(f"the command has {len(bumps)} bump thresholds for {n} legs")
+            self._bump_src = bumps
+            self._bump_at = [float(v) for v in bumps] if bumps else [self.bump_force] * n
         for leg, (x, z) in enumerate(targets):
             self._reach[leg] = self.kin[leg].ik(x, z + FOOT_RADIUS)[2]
             dx, dz = x - old[leg][0], z - old[leg][1]
@@ -472,7 +480,7 @@ class Sim2dWorld:
                   touched: list[int]) -> None:
         """Read the contact impulses (arbiters) of ``legs``' pads after a substep."""
         inv_h = 1.0 / self.space.current_time_step
-        bump = self.bump_force
+        bump_at = self._bump_at
         for leg in legs:
             arbs: list[pymunk.Arbiter] = []
             self.legs_bodies[leg].pad.each_arbiter(arbs.append)
@@ -487,7 +495,7 @@ class Sim2dWorld:
                 if f > peak[leg]:
                     peak[leg] = f
                 n = arb.normal
-                if f > bump and abs(n.x) > abs(n.y):  # a rock's side: a horizontal bump
+                if f > bump_at[leg] and abs(n.x) > abs(n.y):  # a rock's side: a horizontal bump
                     side[leg] = True
 
     def _sole_world(self, leg: int) -> tuple[float, float]:
@@ -550,7 +558,7 @@ class Sim2dWorld:
                 self._swinging[i] = True
             elif not self._was_contact[i]:
                 self._swinging[i] = not self._placing[i]  # touched while swinging, not while being put down
-            bump = contact and peak[i] > self.bump_force and (self._swinging[i] or side[i])
+            bump = contact and peak[i] > self._bump_at[i] and (self._swinging[i] or side[i])
             hip, knee = lb.femur.angle - angle, lb.tibia.angle - lb.femur.angle
             lo_h, hi_h = lb.leg.limits.hip
             lo_k, hi_k = lb.leg.limits.knee

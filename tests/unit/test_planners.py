@@ -10,6 +10,7 @@ import pytest
 
 import hexnet
 from hexnet.cli import main
+from hexnet.errors import UsageError
 from hexnet.kinematics import KinematicWorld
 from hexnet.planners import (Answer, GaitPlanner, OperatorSchedule, PlannerHost, PosturePlanner, Setting,
                              StepHeightPlanner)
@@ -136,3 +137,24 @@ def test_operator_schedule_rejects_negative_minutes():
     """--set-at minutes must be non-negative."""
     with pytest.raises(ValueError):
         OperatorSchedule([(-1.0, "free_leg", "lift_height", 0.2)])
+
+
+def test_step_height_sets_a_tolerant_bump_threshold_on_clear_ground_a_sensitive_one_among_rocks(hexapod):
+    """bump_force per leg, as a multiple of the spec's 40 N: higher on flat ground, lower before a rise."""
+    flat = _observe(hexapod, make_terrain("flat", size=(4.0, 2.0)))
+    step = _observe(hexapod, make_terrain("step", size=(4.0, 2.0), step_at=0.9, step_height=0.12))
+    p = StepHeightPlanner()
+    assert flat.bump_forces == (40.0,) * 6
+    clear = {s.target: s.value for s in p.plan(flat) if s.param == "bump_force"}
+    assert clear == {f"free_leg[{leg}]": 40.0 * p.tolerant for leg in range(6)}
+    before_the_rise = {s.target: s.value for s in p.plan(step) if s.param == "bump_force"}
+    assert before_the_rise["free_leg[0]"] == before_the_rise["free_leg[3]"] == 40.0 * p.sensitive
+
+
+def test_step_height_leaves_the_bump_threshold_alone_where_it_cannot_see(hexapod):
+    terrain = make_terrain("flat", size=(4.0, 2.0))
+    ex = Executor(hexapod, KinematicWorld(hexapod.spec.robot.geometry, terrain), seed=0)
+    obs = PlannerHost([], terrain, sensing_range=0.2).observe(ex)
+    assert StepHeightPlanner().bump_force_for(obs, 0, StepHeightPlanner().lift_for(obs, 0)[1]) == 40.0
+    with pytest.raises(UsageError):
+        StepHeightPlanner(sensitive=2.0, tolerant=1.0)

@@ -152,6 +152,8 @@ class Observation:
     map: LocalMap
     defaults: dict[tuple[str, str], object] = field(default_factory=dict)
     """Parameter values before any planner changed them, by (behavior instance, parameter)."""
+    bump_forces: tuple[float, ...] = ()
+    """Each leg's free_leg ``bump_force`` before any planner changed it (N; NaN: the leg has no free_leg)."""
 
     @property
     def step_advance(self) -> float:
@@ -267,6 +269,7 @@ class PlannerHost:
         self._workers: dict[str, _Worker] = {}
         self._deferred_gait: list[tuple[str, Setting]] = []
         self._ex: Executor | None = None
+        self._spec_bumps: tuple[float, ...] | None = None
 
     # -- wiring -------------------------------------------------------------------------------------
     def start(self, ex: Executor) -> None:
@@ -352,7 +355,16 @@ class PlannerHost:
         x = s.body.position[0]
         local = LocalMap(self.terrain, x - BEHIND, x + self.sensing_range)
         return Observation(ex.time, s.body, s.legs, tuple(ex.state.phase), gait, fronts, homes,  # type: ignore[arg-type]
-                           geo.stride, groups, geo.body_length, geo.tread, local, dict(self._defaults))
+                           geo.stride, groups, geo.body_length, geo.tread, local, dict(self._defaults),
+                           self._bump_forces(ex))
+
+    def _bump_forces(self, ex: Executor) -> tuple[float, ...]:
+        """Per leg, its free_leg's bump_force as the spec sets it (remembered: planners change it)."""
+        if self._spec_bumps is None:
+            by_leg = {n.leg: ex.param(k, "bump_force") for k, n in enumerate(ex.graph.nodes)
+                      if n.name == "free_leg" and n.leg is not None}
+            self._spec_bumps = tuple(float(by_leg.get(leg, math.nan)) for leg in range(ex.sem.legs))
+        return self._spec_bumps
 
     # -- applying and undoing -----------------------------------------------------------------------
     def _instances(self, ex: Executor, target: str) -> list[str]:

@@ -27,15 +27,31 @@ class StepHeightPlanner:
     the highest point of that corridor above the foot's ground, plus ``margin``, rounded up to a
     centimetre and kept within ``[low, high]``: high over rocks, ``low`` ("legs raise only
     slightly") in clear terrain. A corridor that reaches past the sensing range gets ``high``.
+
+    It also sets the leg's bump threshold (``free_leg.bump_force``), as a multiple of the spec's
+    value: ``sensitive`` where the corridor holds an obstacle taller than ``clear_rise`` (a touch
+    there is a rock the map put elsewhere or a side it did not show: react before the foot
+    presses hard), ``tolerant`` in clear terrain (a low step grazing gravel is not worth
+    stopping the body for), the spec's own value where the corridor is unseen.
     """
 
     name = "step_height"
 
     def __init__(self, *, low: float = 0.03, high: float = 0.26, margin: float = 0.04, corridor: float = 0.05,
-                 period_s: float = 0.25):
+                 sensitive: float = 0.75, tolerant: float = 1.5, clear_rise: float = 0.03, period_s: float = 0.25):
         if not 0 <= low <= high:
             raise UsageError(f"step height needs 0 <= low <= high, not low={low}, high={high}")
+        if not 0 < sensitive <= tolerant:
+            raise UsageError(f"bump thresholds need 0 < sensitive <= tolerant, not {sensitive}, {tolerant}")
         self.low, self.high, self.margin, self.corridor, self.period_s = low, high, margin, corridor, period_s
+        self.sensitive, self.tolerant, self.clear_rise = sensitive, tolerant, clear_rise
+
+    def bump_force_for(self, obs: Observation, leg: int, rise: float) -> float:
+        """``leg``'s bump threshold (N) for a swing over an obstacle ``rise`` metres tall (NaN: unseen)."""
+        spec = obs.bump_forces[leg] if leg < len(obs.bump_forces) else math.nan
+        if math.isnan(rise):
+            return spec
+        return spec * (self.tolerant if rise <= self.clear_rise else self.sensitive)
 
     def lift_for(self, obs: Observation, leg: int) -> tuple[float, float]:
         """(lift height, obstacle height above the foot's ground) for ``leg``'s next swing."""
@@ -61,6 +77,9 @@ class StepHeightPlanner:
             lift, rise = self.lift_for(obs, leg)
             why = f"leg {leg} step {lift:.2f}" if lift > self.low + 0.1 else ""
             out.append(Setting(f"free_leg[{leg}]", "lift_height", lift, why))
+            bump = self.bump_force_for(obs, leg, rise)
+            if not math.isnan(bump):
+                out.append(Setting(f"free_leg[{leg}]", "bump_force", round(bump, 3)))
         return out
 
 
