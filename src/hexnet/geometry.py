@@ -12,7 +12,7 @@ from typing import Iterable, Sequence
 
 from hexnet.spec.model import Geometry, GeometryKind
 
-__all__ = ["convex_hull", "margin", "hull_margin", "support_margin", "envelope_margin"]
+__all__ = ["convex_hull", "margin", "hull_margin", "hull_edges", "edges_margin", "support_margin", "envelope_margin"]
 
 Point = tuple[float, float]
 
@@ -85,6 +85,39 @@ def hull_margin(point: Point, hull: Sequence[Point]) -> float:
         if d < best:
             best = d
         a = b
+    return best if inside else -best
+
+
+def hull_edges(hull: Sequence[Point]) -> tuple[tuple[float, float, float, float, float], ...] | None:
+    """The edges of a hull of three or more points as ``(ax, ay, dx, dy, length2)``, in the order
+    :func:`hull_margin` visits them (the closing one first); None for a smaller hull. For a world that
+    asks the margin of a moving point over the same hull tick after tick (:func:`edges_margin`)."""
+    if len(hull) < 3:
+        return None
+    out = []
+    a = hull[-1]
+    for b in hull:
+        ax, ay = a
+        dx, dy = b[0] - ax, b[1] - ay
+        out.append((ax, ay, dx, dy, dx * dx + dy * dy))
+        a = b
+    return tuple(out)
+
+
+def edges_margin(point: Point, edges: Sequence[tuple[float, float, float, float, float]]) -> float:
+    """:func:`hull_margin` over the :func:`hull_edges` of its hull: the same floats, from the same operations."""
+    inside = True
+    best = math.inf
+    px, py = point
+    hypot = math.hypot
+    for ax, ay, dx, dy, length2 in edges:
+        ux, uy = px - ax, py - ay
+        if dx * uy - dy * ux < 0:
+            inside = False
+        t = 0.0 if length2 == 0 else max(0.0, min(1.0, (ux * dx + uy * dy) / length2))
+        d = hypot(ux - t * dx, uy - t * dy)
+        if d < best:
+            best = d
     return best if inside else -best
 
 

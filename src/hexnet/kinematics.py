@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from typing import Protocol, Sequence
 
 from hexnet.errors import UsageError
-from hexnet.geometry import convex_hull, hull_margin
+from hexnet.geometry import convex_hull, edges_margin, hull_edges, hull_margin
 from hexnet.spec.model import Geometry, GeometryKind, LegGeometry
 from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3, fast_record
 
@@ -436,6 +436,7 @@ class KinematicWorld:
         self._statics_key: tuple | None = None  # (cog xy, planted feet xy) of the cached margin and shares
         self._hull_feet: tuple | None = None  # planted feet xy of the cached support polygon
         self._hull: list = []
+        self._edges: tuple | None = None  # hull_edges of the cached support polygon
         self._margin = 0.0
         self._shares: list[float] = []
         self._fit_key: tuple | None = None  # inputs of the last posture fit that left the pose as it is
@@ -562,7 +563,10 @@ class KinematicWorld:
             self._statics_key = key
             if feet != self._hull_feet:
                 self._hull_feet, self._hull = feet, convex_hull(feet)
-            self._margin = hull_margin(cog, self._hull) if feet else -math.inf
+                self._edges = hull_edges(self._hull)
+            edges = self._edges
+            self._margin = (edges_margin(cog, edges) if edges is not None else hull_margin(cog, self._hull) if feet
+                            else -math.inf)
             self._shares = []
         return self._margin
 
@@ -926,26 +930,32 @@ class KinematicWorld:
         if abs(z - z0) < 1e-12 and abs(roll - r0) < 1e-12 and abs(pitch - p0) < 1e-12:
             self._update_joints(support)  # newly planted feet; the others hit the IK cache
             return False
-        was = [self._reach[i] for i in support]
+        reach = self._reach
+        was = [reach[i] for i in support]
+        # The whole way first (t = 1, spelled as the bisection's poses are, so the same floats).
+        self._z, self._roll, self._pitch = z0 + 1.0 * (z - z0), r0 + 1.0 * (roll - r0), p0 + 1.0 * (pitch - p0)
+        self._set_rotation()
+        self._update_joints(support)
+        if all([reach[i] or not ok for i, ok in zip(support, was)]):
+            return True
 
         def put(t: float) -> list[int]:
             self._z, self._roll, self._pitch = z0 + t * (z - z0), r0 + t * (roll - r0), p0 + t * (pitch - p0)
             self._set_rotation()
             self._update_joints(support)
-            return [i for i, ok in zip(support, was) if ok and not self._reach[i]]
+            return [i for i, ok in zip(support, was) if ok and not reach[i]]
 
-        blocked = put(1.0)
-        if blocked:  # bisect for the furthest reachable pose; the blocking legs are at their limit
-            lo, hi = 0.0, 1.0
-            for _ in range(8):
-                mid = (lo + hi) / 2
-                if put(mid):
-                    hi = mid
-                else:
-                    lo = mid
-            put(lo)
-            for i in blocked:
-                self._limit[i] = True
+        blocked = [i for i, ok in zip(support, was) if ok and not reach[i]]
+        lo, hi = 0.0, 1.0  # bisect for the furthest reachable pose; the blocking legs are at their limit
+        for _ in range(8):
+            mid = (lo + hi) / 2
+            if put(mid):
+                hi = mid
+            else:
+                lo = mid
+        put(lo)
+        for i in blocked:
+            self._limit[i] = True
         return True
 
     def _loads(self) -> None:

@@ -303,12 +303,21 @@ class Executor:
             ups = tuple(any(acts[k] for k in sem.up[leg]) for leg in range(sem.legs))
             # Legs neither behavior drives (raise_legs inhibits contact_leg, support free_leg): held.
             idle = tuple(leg for leg in range(sem.legs) if not ups[leg] and not any(acts[k] for k in sem.down[leg]))
-            plan = []
+            plan: list = []
             for k, kind in enumerate(self._kinds):
                 if acts[k]:
                     fn = ACTIONS.get(kind)
                     if fn is not None:
                         plan.append((fn, k))
+            # Runs of one per-leg action (each node drives its own leg) are made one call, in order.
+            merged: list = []
+            for fn, k in plan:
+                many = _BATCHED.get(fn)
+                if many is not None and merged and merged[-1][0] is many:
+                    merged[-1] = (many, merged[-1][1] + (k,))
+                else:
+                    merged.append((many, (k,)) if many is not None else (fn, k))
+            plan = merged
             known = (ups, any(acts[k] for k in sem.movers), tuple(plan), idle)
             if len(self._plans) > 10_000:
                 self._plans.clear()
@@ -709,43 +718,52 @@ class Executor:
 
 @action("contact_leg")
 def _contact(ctx: _Ctx, k: int) -> None:
+    _contact_legs(ctx, (k,))
+
+
+def _contact_legs(ctx: _Ctx, ks: tuple[int, ...]) -> None:
+    """contact_leg's action for each of the nodes ``ks`` (each drives its own leg), in one call."""
     ex = ctx.ex
-    leg = ex._legs_of[k]
-    if ex._ups[leg]:
-        ex._seek_z[leg] = None
-        ex._seek_stalls[leg] = 0
-        return  # free_leg drives this leg; contact_leg yields (they are exclusive, paper Fig. 3)
-    L = ctx.sensors.legs[leg]
-    if not L.contact:
-        # Move down until contact is restored. A foot that did not descend over the last
-        # SEEK_STALL_TICKS ticks (its height from the joint encoders and the body's pose) has been
-        # stopped by the ground: it is held where it is rather than driven on into the ground,
-        # which with a failed contact sensor would lift the body off its other feet. (One tick
-        # is not enough: a physical leg may lag its reference by a tick.)
-        step = ex.param(k, "seek_speed") * 4 * ctx.dt
-        z = L.foot_world[2]
-        last = ex._seek_z[leg]
-        foot = ctx.feet[leg]
-        if last is _STOPPED:
-            foot[2] = L.foot[2]  # until the contact sensor agrees, or the leg lifts
-            return
-        stalled = last is not None and z > last - SEEK_STALL * step and not L.at_limit
-        ex._seek_stalls[leg] = ex._seek_stalls[leg] + 1 if stalled else 0
-        if ex._seek_stalls[leg] >= SEEK_STALL_TICKS:
-            foot[2] = L.foot[2]
-            ex._seek_z[leg] = _STOPPED
-        else:
-            # From where the foot is: a reference left out of reach above it would not move it.
-            foot[2] = min(foot[2], L.foot[2]) - step
-            ex._seek_z[leg] = z
-        return
-    ex._seek_z[leg] = None
-    ex._seek_stalls[leg] = 0
-    # Track where the planted foot really is, so posture increments act on a consistent stance
-    # (a reference left below the surface would let the others' fit leave this foot hanging).
-    ctx.feet[leg][2] = L.foot[2]
-    if ex.state.phase[leg] is Phase.SUPPORT:
-        ctx.feet[leg][0], ctx.feet[leg][1] = L.foot[0], L.foot[1]
+    legs, feet, ups, seek_z, stalls = ctx.sensors.legs, ctx.feet, ex._ups, ex._seek_z, ex._seek_stalls
+    phase = ex.state.phase
+    for k in ks:
+        leg = ex._legs_of[k]
+        if ups[leg]:
+            seek_z[leg] = None
+            stalls[leg] = 0
+            continue  # free_leg drives this leg; contact_leg yields (they are exclusive, paper Fig. 3)
+        L = legs[leg]
+        if not L.contact:
+            # Move down until contact is restored. A foot that did not descend over the last
+            # SEEK_STALL_TICKS ticks (its height from the joint encoders and the body's pose) has been
+            # stopped by the ground: it is held where it is rather than driven on into the ground,
+            # which with a failed contact sensor would lift the body off its other feet. (One tick
+            # is not enough: a physical leg may lag its reference by a tick.)
+            step = ex.param(k, "seek_speed") * 4 * ctx.dt
+            z = L.foot_world[2]
+            last = seek_z[leg]
+            foot = feet[leg]
+            if last is _STOPPED:
+                foot[2] = L.foot[2]  # until the contact sensor agrees, or the leg lifts
+                continue
+            stalled = last is not None and z > last - SEEK_STALL * step and not L.at_limit
+            stalls[leg] = stalls[leg] + 1 if stalled else 0
+            if stalls[leg] >= SEEK_STALL_TICKS:
+                foot[2] = L.foot[2]
+                seek_z[leg] = _STOPPED
+            else:
+                # From where the foot is: a reference left out of reach above it would not move it.
+                foot[2] = min(foot[2], L.foot[2]) - step
+                seek_z[leg] = z
+            continue
+        seek_z[leg] = None
+        stalls[leg] = 0
+        # Track where the planted foot really is, so posture increments act on a consistent stance
+        # (a reference left below the surface would let the others' fit leave this foot hanging).
+        foot = feet[leg]
+        foot[2] = L.foot[2]
+        if phase[leg] is Phase.SUPPORT:
+            foot[0], foot[1] = L.foot[0], L.foot[1]
 
 
 @action("free_leg")
@@ -768,10 +786,17 @@ def _free(ctx: _Ctx, k: int) -> None:
 
 @action("step_leg")
 def _step(ctx: _Ctx, k: int) -> None:
+    _step_legs(ctx, (k,))
+
+
+def _step_legs(ctx: _Ctx, ks: tuple[int, ...]) -> None:
+    """step_leg's action for each of the nodes ``ks``, in one call."""
     ex = ctx.ex
-    leg = ex._legs_of[k]
-    if ex.state.phase[leg] is Phase.SUPPORT:
-        ctx.feet[leg][0] -= ex.body_speed * ctx.dt  # stroke: the planted foot moves back as the body advances
+    phase, feet = ex.state.phase, ctx.feet
+    for k in ks:
+        leg = ex._legs_of[k]
+        if phase[leg] is Phase.SUPPORT:
+            feet[leg][0] -= ex.body_speed * ctx.dt  # stroke: the planted foot moves back as the body advances
 
 
 @action("move_body")
@@ -822,35 +847,53 @@ def _move_legs(ctx: _Ctx, k: int) -> None:
         foot[1] = min(home, y + step) if y < home else max(home, y - step)
 
 
-def _posture(ctx: _Ctx, k: int, axis: str) -> None:
-    ex = ctx.ex
-    s = ctx.sensors
+def _planted(ctx: _Ctx) -> list[int]:
+    """Supporting legs in contact, shared by roll, pitch and clearance within the tick."""
     planted = ctx.planted
-    if planted is None:  # shared by roll, pitch and clearance within the tick
-        phase = ex.state.phase
-        planted = ctx.planted = [leg for leg, L in enumerate(s.legs) if L.contact and phase[leg] is Phase.SUPPORT]
+    if planted is None:
+        phase = ctx.ex.state.phase
+        planted = ctx.planted = [leg for leg, L in enumerate(ctx.sensors.legs) if L.contact and phase[leg] is Phase.SUPPORT]
+    return planted
+
+
+@action("clearance")
+def _clearance(ctx: _Ctx, k: int) -> None:
+    planted = _planted(ctx)
     if len(planted) < 3:
         return
-    gain = POSTURE_GAIN * ctx.dt
-    if axis == "clearance":
-        legs = s.legs
-        ext = sum([-legs[leg].foot[2] for leg in planted]) / len(planted)
-        err = ex.param(k, "desired_clearance") - ext
-        step = gain * err
-        for f in ctx.feet:  # every leg, supporting or not (paper, section 2.2)
-            f[2] -= step
-    elif axis == "pitch":
-        # Terrain-relative pitch: fit a plane to the supporting feet (paper, section 2.2).
-        slope_x, _slope_y = ex._slopes([s.legs[leg].foot_world for leg in planted])
-        err = s.body.pitch - (-math.atan(slope_x) + ex.param(k, "desired_pitch"))
-        step = _rate_limited(gain * err, ex._reach_x)
-        for f in ctx.feet:
-            f[2] -= step * f[0]
-    else:
-        err = s.body.roll - ex.param(k, "desired_roll")  # roll is levelled against gravity
-        step = _rate_limited(gain * err, ex._reach_y)
-        for f in ctx.feet:
-            f[2] += step * f[1]
+    legs = ctx.sensors.legs
+    ext = sum([-legs[leg].foot[2] for leg in planted]) / len(planted)
+    err = ctx.ex.param(k, "desired_clearance") - ext
+    step = POSTURE_GAIN * ctx.dt * err
+    for f in ctx.feet:  # every leg, supporting or not (paper, section 2.2)
+        f[2] -= step
+
+
+@action("pitch")
+def _pitch(ctx: _Ctx, k: int) -> None:
+    planted = _planted(ctx)
+    if len(planted) < 3:
+        return
+    ex, s = ctx.ex, ctx.sensors
+    # Terrain-relative pitch: fit a plane to the supporting feet (paper, section 2.2).
+    legs = s.legs
+    slope_x, _slope_y = ex._slopes([legs[leg].foot_world for leg in planted])
+    err = s.body.pitch - (-math.atan(slope_x) + ex.param(k, "desired_pitch"))
+    step = _rate_limited(POSTURE_GAIN * ctx.dt * err, ex._reach_x)
+    for f in ctx.feet:
+        f[2] -= step * f[0]
+
+
+@action("roll")
+def _roll(ctx: _Ctx, k: int) -> None:
+    planted = _planted(ctx)
+    if len(planted) < 3:
+        return
+    ex = ctx.ex
+    err = ctx.sensors.body.roll - ex.param(k, "desired_roll")  # roll is levelled against gravity
+    step = _rate_limited(POSTURE_GAIN * ctx.dt * err, ex._reach_y)
+    for f in ctx.feet:
+        f[2] += step * f[1]
 
 
 def _rate_limited(step: float, arm: float) -> float:
@@ -886,17 +929,5 @@ def _plane_slopes(points) -> tuple[float, float]:
     return (sxz * syy - syz * sxy) / det, (syz * sxx - sxz * sxy) / det
 
 
-@action("clearance")
-def _clearance(ctx: _Ctx, k: int) -> None:
-    _posture(ctx, k, "clearance")
-
-
-@action("pitch")
-def _pitch(ctx: _Ctx, k: int) -> None:
-    _posture(ctx, k, "pitch")
-
-
-@action("roll")
-def _roll(ctx: _Ctx, k: int) -> None:
-    _posture(ctx, k, "roll")
-
+_BATCHED: dict[Action, Callable[[_Ctx, tuple[int, ...]], None]] = {_contact: _contact_legs, _step: _step_legs}
+"""Per-leg actions with a form that runs several nodes in one call (the executor's plan uses it)."""
