@@ -121,3 +121,48 @@ def test_free_gait_never_lifts_the_leg_it_just_recovered(sem):
         percepts = [ev for ev in events if ev.kind is EventKind.PERCEPT]
         s = sem.step(s, (adv or percepts or events)[-1])
     raise AssertionError("raise_legs never advanced")
+
+
+def test_a_capacity_below_one_is_refused_with_its_reason(sem):
+    from hexnet.errors import UsageError
+
+    with pytest.raises(UsageError, match=r"^message capacity must be at least 1$"):
+        Semantics(sem.graph, capacity=0)
+
+
+def test_a_send_into_a_full_fifo_cancels_exactly_the_undelivered_last_message():
+    """The 2-leg corpus network with two-message FIFOs and unbounded delay: whenever a step (a delivery's
+    settle or a percept's) changes what a sender wants while its FIFO is full, the last, undelivered message
+    is cancelled, one only, and the state records that it coalesced, for good."""
+    from verify.model import Model
+
+    text = (ROOT / "tests/corpus/check/holds-2legs-000/spec.yaml").read_text(encoding="utf-8")
+    assert "capacity: 4" in text
+    model = Model(hexnet.compile(hexnet.loads(text.replace("capacity: 4", "capacity: 2"), "<2 legs, 2>")),
+                  max_delay=None)
+    sem = model.sem
+    level, seen, by_kind, sticky = [model.initial()], set(), set(), 0
+    for _ in range(11):
+        nxt = []
+        for s in level:
+            raw = model.encode(s)
+            if raw in seen:
+                continue
+            seen.add(raw)
+            for ev in model.events(s):
+                t = sem.step(s.net, ev)
+                for e in range(sem.n_edges):
+                    popped = ev.kind is EventKind.DELIVER and ev.edge == e
+                    kept = len(s.net.chans[e]) - popped
+                    if len(t.chans[e]) < kept:  # a cancellation
+                        assert kept == sem.capacity and len(t.chans[e]) == kept - 1
+                        assert t.chans[e] == s.net.chans[e][popped:-1] and t.out[e] != s.net.out[e]
+                        assert t.coalesced
+                        by_kind.add(ev.kind)
+                if t.coalesced:
+                    for later in sem.enabled(t, environment=False):
+                        assert sem.step(t, later).coalesced  # once coalesced, always
+                        sticky += 1
+                nxt.append(model.step(s, ev)[0])
+        level = nxt
+    assert by_kind == {EventKind.DELIVER, EventKind.PERCEPT} and sticky
