@@ -285,3 +285,23 @@ def test_full_fifos_of_the_largest_capacities_encode_exactly(small, capacity, de
     assert full
     ex = explore(Model(_with_capacity(SMALL, capacity), max_delay=None), Budget(max_depth=depth))
     assert (ex.states, ex.transitions, ex.frontier) == expected
+
+
+def test_relevance_reaches_back_along_a_chain_of_relays():
+    """The bump reflex relayed through two generic behaviors (free_leg -> relay_a -> relay_b -> move_body,
+    the first link listed first): both relays are relevant, found over two passes, and the reflex stops
+    move_body within three deliveries."""
+    direct = ('  - from: "free_leg[i]"\n    to: "move_body"\n    kind: "inhibit"\n    for: "i in legs"\n'
+              '    when: "bump(i)"\n')
+    relays = ('  - {from: "free_leg[i]", to: relay_a, kind: exhibit, for: "i in legs", when: "bump(i)"}\n'
+              '  - {from: relay_a, to: relay_b, kind: exhibit}\n'
+              '  - {from: relay_b, to: move_body, kind: inhibit}\n')
+    text = SMALL.read_text(encoding="utf-8")
+    assert direct in text
+    text = text.replace(direct, relays).replace(
+        "  lower_legs: {}\n", "  lower_legs: {}\n  relay_a: {kind: generic}\n  relay_b: {kind: generic}\n")
+    text = text.replace("response_bound: 1", "response_bound: 3")
+    m = Model(hexnet.compile(hexnet.loads(text, "<a reflex through two relays>")))
+    assert {m.sem.index["relay_a"], m.sem.index["relay_b"]} <= m.relevant_nodes
+    ex = explore(m, response_movers=m.sem.movers)
+    assert "bump-response" not in ex.findings and ex.bump_response == 3
