@@ -7,6 +7,8 @@ Deterministic figures (states, transitions, depth, verdicts) are top-level; wall
 memory (which depend on the machine) are under each entry's ``timing`` key. On a shared machine the wall
 clock mostly measures the neighbours: ``states_per_cpu_s`` divides by the CPU time of the search's own
 process instead (native: this process; SPIN: pan's, from the children's resource usage in verify.spin).
+``native_over_tenth_of_spin_cpu`` is the target's ratio for the whole native check (model, search, stability);
+``native_search_over_tenth_of_spin_cpu`` the same for native's search alone, as pan's figure is its search alone.
 """
 
 from __future__ import annotations
@@ -35,12 +37,22 @@ def run(path: str, backend: str) -> dict:
     timing = {"seconds": round(wall, 3), "states_per_s": round(v.states / wall) if wall else None,
               "cpu_seconds": round(cpu, 3), "states_per_cpu_s": round(v.states / cpu) if cpu else None,
               "stored_bytes_per_state": v.coverage.get("stored_bytes_per_state")}
+    # The search alone, like pan's search for SPIN (whose compile is not counted): the same model built, then
+    # explored, each timed apart (check above also derives stability and counterexamples).
+    from verify.model import Model
+    from verify.search import explore
+
+    c0 = time.process_time()
+    model = Model(graph)
+    c1 = time.process_time()
+    alone = explore(model, Budget(timeout=600))
+    c2 = time.process_time()
+    timing["model_cpu_seconds"] = round(c1 - c0, 3)
+    timing["search_cpu_seconds"] = round(c2 - c1, 3)
+    timing["search_states_per_cpu_s"] = round(alone.states / (c2 - c1)) if c2 > c1 else None
     symmetry = v.coverage.get("symmetry") or {}
     if symmetry.get("used"):
         # The states SPIN explores (it has no symmetry reduction): the same search without it, like for like.
-        from verify.model import Model
-        from verify.search import explore
-
         c1 = time.process_time()
         plain = explore(Model(graph, symmetry=False), Budget(timeout=600))
         cpu1 = time.process_time() - c1
@@ -93,13 +105,18 @@ def main() -> int:
     agreement = {spec: (b["native"] == b["spin"] and b["native"] is not None) for spec, b in by_spec.items()
                  if "spin" in b}
     ratios = {}  # native states per CPU second over a tenth of SPIN's (the target: at least 1)
+    search_ratios = {}  # the same for native's search alone (pan's figure is its search alone too)
     for spec in by_spec:
         native = next((r for r in results if r["spec"] == spec and r["backend"] == "native" and "timing" in r), None)
         spin = next((r for r in results if r["spec"] == spec and r["backend"] == "spin" and "timing" in r), None)
-        if native and spin and spin["timing"].get("states_per_cpu_s") and native["timing"].get("states_per_cpu_s"):
-            ratios[spec] = round(10 * native["timing"]["states_per_cpu_s"] / spin["timing"]["states_per_cpu_s"], 2)
+        pan = spin["timing"].get("states_per_cpu_s") if spin else None
+        if native and pan and native["timing"].get("states_per_cpu_s"):
+            ratios[spec] = round(10 * native["timing"]["states_per_cpu_s"] / pan, 2)
+        if native and pan and native["timing"].get("search_states_per_cpu_s"):
+            search_ratios[spec] = round(10 * native["timing"]["search_states_per_cpu_s"] / pan, 2)
     json.dump({"benchmark": "check", "properties": list(SAFETY), "results": results,
-               "backends_agree": agreement, "native_over_tenth_of_spin_cpu": ratios}, sys.stdout, indent=2)
+               "backends_agree": agreement, "native_over_tenth_of_spin_cpu": ratios,
+               "native_search_over_tenth_of_spin_cpu": search_ratios}, sys.stdout, indent=2)
     sys.stdout.write("\n")
     return 0
 

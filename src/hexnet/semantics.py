@@ -192,6 +192,26 @@ class NetState:
     coalesced: bool = False
 
 
+class _Filling:
+    """A :class:`NetState` being filled in: the same slots, without the frozen guard (see :func:`_net_state`)."""
+
+    __slots__ = NetState.__slots__
+
+
+def _net_state(regs: tuple[bool, ...], out: tuple[bool, ...], chans: tuple[tuple[bool, ...], ...],
+               phase: tuple[Phase, ...], bump: tuple[bool, ...], mem: tuple, coalesced: bool = False) -> NetState:
+    """``NetState(regs, out, chans, phase, bump, mem, coalesced)`` at a quarter of the cost, for the hot paths.
+
+    The frozen dataclass's ``__init__`` stores each field through ``object.__setattr__``; here the fields are
+    stored into an object of the same slot layout, which then becomes a NetState: the same value, equal and
+    hashing alike, frozen from then on.
+    """
+    s = _Filling()
+    s.regs, s.out, s.chans, s.phase, s.bump, s.mem, s.coalesced = regs, out, chans, phase, bump, mem, coalesced
+    s.__class__ = NetState  # type: ignore[assignment]
+    return s  # type: ignore[return-value]
+
+
 def is_active(exhibits: Iterable[bool], inhibits: Iterable[bool]) -> bool:
     """The message rule: active iff at least one exhibit is enabled and no inhibit is.
 
@@ -245,6 +265,15 @@ class _View:
     def lowered(self) -> bool:
         low = self.s.mem[self.node].lowering  # type: ignore[union-attr]
         return low is not None and all(self.s.phase[i] is Phase.SUPPORT for i in low)
+
+
+class _Seen:
+    """The parts of a state a :class:`_View` reads (phases, bumps, memories), for a state not built yet."""
+
+    __slots__ = ("phase", "bump", "mem")
+
+    def __init__(self, phase: tuple[Phase, ...], bump: tuple[bool, ...], mem: tuple):
+        self.phase, self.bump, self.mem = phase, bump, mem
 
 
 _NULLARY = frozenset(t.name for k in KINDS.values() for t in k.terms if t.arity == 0)
@@ -375,6 +404,11 @@ class Semantics:
         self._remember_acts(regs, acts)
         return acts
 
+    def remember_activations(self, state: NetState, acts: tuple[bool, ...]) -> None:
+        """Tell :meth:`activations` that ``state``'s are ``acts`` (as it computed them before: a caller that keeps
+        states apart from the semantics' caches, like the checker's frontier, saves the recomputation)."""
+        self._remember_acts(state.regs, acts)
+
     def _remember_acts(self, regs: tuple[bool, ...], acts: tuple[bool, ...]) -> None:
         if len(self._acts_by_id) > 1024:
             self._acts_by_id.clear()
@@ -487,13 +521,6 @@ class Semantics:
             out.append(Percept.UNBUMP)
         return out
 
-    def _signalled(self, state: NetState, k: int) -> bool:
-        regs = state.regs
-        for e in self.signals_in[k]:
-            if regs[e]:
-                return True
-        return False
-
     def _advance_candidates(self, state: NetState, acts: tuple[bool, ...], k: int) -> list[tuple[int, ...]]:
         m = state.mem[k]
         assert isinstance(m, RaiseMemory)
@@ -542,8 +569,7 @@ class Semantics:
                 regs = list(regs)
                 regs[e] = head
                 regs = tuple(regs)
-            return self._settle_delivery(state, NetState(regs, state.out, tuple(chans), state.phase, state.bump,
-                                                         state.mem, state.coalesced), e)
+            return self._settle_delivery(state, regs, chans, e)
         if kind is EventKind.PERCEPT:
             return self._settle(self._percept(state, event))
         if kind is EventKind.ADVANCE:
@@ -617,7 +643,15 @@ class Semantics:
 
     def _normalized(self, state: NetState, acts: tuple[bool, ...]) -> tuple[NetState, list[int]]:
         """``state`` with every memory following the activations, and the nodes whose memory changed."""
-        mem = state.mem
+        mem, touched = self._normal_mem(state.mem, state.phase, state.regs, acts)
+        if mem is state.mem:
+            return state, touched
+        return NetState(state.regs, state.out, state.chans, state.phase, state.bump, mem, state.coalesced), touched
+
+    def _normal_mem(self, mem: tuple, phase: tuple[Phase, ...], regs: tuple[bool, ...],
+                    acts: tuple[bool, ...]) -> tuple[tuple, list[int]]:
+        """The memories following the activations (``mem`` itself if none moves), and the nodes whose memory
+        changed: :meth:`_normalized` on the parts of a state it reads."""
         touched: list[int] = []
         new_mem: list | None = None
         for k in self.raisers:
@@ -625,13 +659,17 @@ class Semantics:
                 continue
             m = new = mem[k]
             assert isinstance(m, RaiseMemory)
-            if new.stage is Stage.RAISE and new.group and all(state.phase[i] is Phase.FREE for i in new.group):
+            if new.stage is Stage.RAISE and new.group and all(phase[i] is Phase.FREE for i in new.group):
                 new = replace(new, stage=Stage.MOVE)
             if new.stage is Stage.MOVE:
                 # Only a signal raised while the body moves counts: one seen disabled in stage MOVE
                 # and enabled again. A stale signal (a pulse still in flight from the previous
                 # cycle, say a late bump inhibit restarting move_body) must not end this step.
-                signalled = self._signalled(state, k)
+                signalled = False
+                for e in self.signals_in[k]:
+                    if regs[e]:
+                        signalled = True
+                        break
                 if not new.armed and not signalled:
                     new = replace(new, armed=True)
                 if new.armed and signalled:
@@ -652,17 +690,14 @@ class Semantics:
             if acts[k] and low is None:
                 if new_mem is None:
                     new_mem = list(mem)
-                new_mem[k] = LowerMemory(tuple(i for i in range(self.legs) if state.phase[i] is not Phase.SUPPORT))
+                new_mem[k] = LowerMemory(tuple(i for i in range(self.legs) if phase[i] is not Phase.SUPPORT))
                 touched.append(k)
             elif not acts[k] and low is not None:
                 if new_mem is None:
                     new_mem = list(mem)
                 new_mem[k] = LowerMemory(None)
                 touched.append(k)
-        if new_mem is None:
-            return state, touched
-        return (NetState(state.regs, state.out, state.chans, state.phase, state.bump, tuple(new_mem),
-                         state.coalesced), touched)
+        return (mem if new_mem is None else tuple(new_mem)), touched
 
     def _desired_of(self, state: NetState, acts: tuple[bool, ...], senders: Iterable[int]) -> tuple[bool, ...]:
         """``desired`` recomputed for the out-links of ``senders`` only; the rest keep what was sent.
@@ -706,26 +741,40 @@ class Semantics:
                 chans[e] = q + (want[e],)
         return NetState(state.regs, want, tuple(chans), state.phase, state.bump, state.mem, coalesced)
 
-    def _settle_delivery(self, before: NetState, state: NetState, e: int) -> NetState:
-        """``_settle(state, before)`` after the delivery on link ``e`` (async): only its receiver's activation
-        can change, and the memories; only the nodes whose activation or memory changed can want new values."""
-        acts = self.activations(before)
+    def _settle_delivery(self, before: NetState, regs: tuple[bool, ...], chans: list, e: int) -> NetState:
+        """``_settle`` of ``before`` with link ``e``'s head delivered (async; ``regs`` and ``chans``, a list,
+        after the delivery): only its receiver's activation can change, and the memories; only the nodes
+        whose activation or memory changed can want new values. One state is built, the result."""
+        old_regs = before.regs
+        hit = self._acts_by_id.get(id(old_regs))  # activations(before), its common case inline
+        acts = hit[1] if hit is not None and hit[0] is old_regs else self.activations(before)
         d = self.dst[e]
         changed = False
-        if state.regs is not before.regs:
-            now = self._active_in(state.regs, d)
+        if regs is not old_regs:
+            ex, inh = self._rule[d]  # the message rule for d (_active_in), inline
+            now = False
+            for x in ex:
+                if regs[x]:
+                    now = True
+                    break
+            if now:
+                for x in inh:
+                    if regs[x]:
+                        now = False
+                        break
             if now != acts[d]:  # the one activation a delivery can change
                 acts = acts[:d] + (now,) + acts[d + 1:]
                 changed = True
-            self._remember_acts(state.regs, acts)
-        normal, senders = self._normalized(state, acts)
+            self._remember_acts(regs, acts)
+        mem, senders = self._normal_mem(before.mem, before.phase, regs, acts)
         if changed and d not in senders:
             senders.append(d)
+        out = before.out
         if not senders:
-            return normal
-        out = normal.out
+            return _net_state(regs, out, tuple(chans), before.phase, before.bump, mem, before.coalesced)
         changes: list[tuple[int, bool]] = []
         conditions = self.conditions
+        seen = None  # what conditions observe: phases and bumps as before the delivery, the new memories
         for k in senders:
             if not acts[k]:
                 for x in self.out_edges[k]:
@@ -739,37 +788,26 @@ class Semantics:
                     want = True
                 else:
                     if v is None:
-                        v = _View(self, normal, k, acts)
+                        if seen is None:
+                            seen = before if mem is before.mem else _Seen(before.phase, before.bump, mem)
+                        v = _View(self, seen, k, acts)  # type: ignore[arg-type]
                     want = bool(cond(v))
                 if want != out[x]:
                     changes.append((x, want))
-        if not changes:
-            return normal
-        new_out, chans = list(out), list(normal.chans)
-        coalesced = normal.coalesced
-        cap = self.capacity
-        for x, want in changes:
-            new_out[x] = want
-            q = chans[x]
-            if len(q) >= cap:  # a full FIFO: the undelivered opposite message is cancelled, as in _send
-                chans[x] = q[:-1]
-                coalesced = True
-            else:
-                chans[x] = q + (want,)
-        return NetState(normal.regs, tuple(new_out), tuple(chans), normal.phase, normal.bump, normal.mem, coalesced)
-
-    def _active_in(self, regs: tuple[bool, ...], k: int) -> bool:
-        """The message rule for node ``k`` on the registers ``regs``."""
-        ex, inh = self._rule[k]
-        for e in ex:
-            if regs[e]:
-                break
-        else:
-            return False
-        for e in inh:
-            if regs[e]:
-                return False
-        return True
+        coalesced = before.coalesced
+        if changes:
+            new_out = list(out)
+            cap = self.capacity
+            for x, want in changes:
+                new_out[x] = want
+                q = chans[x]
+                if len(q) >= cap:  # a full FIFO: the undelivered opposite message is cancelled, as in _send
+                    chans[x] = q[:-1]
+                    coalesced = True
+                else:
+                    chans[x] = q + (want,)
+            out = tuple(new_out)
+        return _net_state(regs, out, tuple(chans), before.phase, before.bump, mem, coalesced)
 
     def _settle(self, state: NetState, before: NetState | None = None) -> NetState:
         if self.mode is Mode.ASYNC:

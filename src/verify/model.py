@@ -126,6 +126,11 @@ class Model:
         self._verdicts: dict[tuple, list] = {}
         self._mem_by_id: dict[int, tuple[tuple, int]] = {}
         self._chan_code, self._chans = _chan_codes(sem.capacity)
+        self._chan_byte = self._chan_code.__getitem__ if self._chan_code is not None else None
+        n_rel = len(relevant)
+        # where an encoding's parts end: phases and bumps; memories; registers; sent values (FIFOs follow)
+        at = 2 * sem.legs + 4
+        self._layout = (2 * sem.legs, at, at + n_rel, at + 2 * n_rel)
         n_edges = sem.n_edges
         where = {e: n_edges + idx for idx, e in enumerate(relevant)}
         # (all links' base values + the relevant ones decoded) -> every link's value, in one C call
@@ -253,6 +258,49 @@ class Model:
         ages = self._age(state, new, event) if self._aging else ()
         return self._project(ModelState(new, ages)), overflow
 
+    @property
+    def plain(self) -> bool:
+        """States are their networks (no ages) and FIFOs fit a byte: :meth:`successor` and :meth:`encode_after`
+        apply."""
+        return not self._aging and self._chan_code is not None
+
+    def successor(self, net: NetState, event: Event) -> tuple[NetState, list[int]]:
+        """:meth:`step` for a :attr:`plain` model, on networks: the successor without slicing's projection.
+
+        Messages sent on sliced links stay in its FIFOs (never delivered: at most ``capacity`` of them, a send
+        to a full one coalesces, and that flag is cleared here as in :meth:`step`), and their sent values stay
+        as sent; nothing the search reads sees either (the encoding, events, activations, invariants, the
+        relevant FIFOs and every relevant sender's wants leave them out). Cheaper: no projected copy and no
+        :class:`ModelState`.
+        """
+        new = self.sem.step(net, event)
+        if not new.coalesced:
+            return new, []
+        overflow = []
+        popped = event.edge if event.kind is EventKind.DELIVER else -1
+        for e in self._tracked:
+            if len(net.chans[e]) - (e == popped) >= self.sem.capacity and new.out[e] != net.out[e]:
+                overflow.append(e)
+        return NetState(new.regs, new.out, new.chans, new.phase, new.bump, new.mem, False), overflow
+
+    def encode_after(self, net: NetState, raw: bytes, new: NetState) -> bytes:
+        """:meth:`encode` of ``new``, a successor of ``net`` (encoded ``raw``) in a :attr:`plain` model: the
+        parts it shares with ``net`` (by identity: the semantics keeps what a step leaves alone) are copied
+        from ``raw``."""
+        legs2, at, n2, n3 = self._layout
+        pick = self._pick
+        if new.phase is net.phase and new.bump is net.bump:
+            if new.mem is net.mem:
+                head = raw[:at]
+            else:
+                head = raw[:legs2] + self._mem_index(new.mem).to_bytes(4, "little")
+        else:
+            head = (bytes(map(_PHASE_CODE.__getitem__, new.phase)) + bytes(new.bump)
+                    + self._mem_index(new.mem).to_bytes(4, "little"))
+        return b"".join((head, raw[at:n2] if new.regs is net.regs else bytes(pick(new.regs)),
+                         raw[n2:n3] if new.out is net.out else bytes(pick(new.out)),
+                         bytes(map(self._chan_byte, pick(new.chans)))))
+
     def _age(self, state: ModelState, new: NetState, event: Event) -> tuple[tuple[int, ...], ...]:
         bump = 1 if event.kind is EventKind.PERCEPT else 0
         out = []
@@ -377,27 +425,48 @@ class Model:
         """The least encoding among ``state``'s images under the verified automorphisms (``raw``: its own)."""
         if self.symmetry is None or not self.symmetry.group:
             return raw
-        if self._gathers is None:
-            self._gathers = self._image_gathers()
-        if not self._gathers:  # ages or long FIFOs: map the state itself
+        if not self.image_gathers():  # ages or long FIFOs: map the state itself
             from verify.symmetry import apply
 
             return min(raw, *(self.encode(apply(self, a, state)) for a in self.symmetry.group))
         best = raw
         at = 2 * self.sem.legs
-        mem_id = int.from_bytes(raw[at:at + 4], "little")
-        for auto, gather, mems in self._gathers:
+        regs_at = at + 4
+        rest_at = regs_at + len(self.relevant_edges)
+        mem_id = raw[at:regs_at]
+        for auto, gather_head, gather_regs, gather_rest, mems in self._gathers:
             image_mem = mems.get(mem_id)
-            if image_mem is None:
-                image_mem = mems[mem_id] = self._image_mem_id(auto, mem_id)
-            image = bytearray(gather(raw))
-            image[at:at + 4] = image_mem.to_bytes(4, "little")
-            if image < best:
-                best = bytes(image)
+            if image_mem is None:  # numbered in the table now, whatever the comparison below decides
+                image_mem = mems[mem_id] = self._image_mem_id(auto, int.from_bytes(mem_id, "little")).to_bytes(
+                    4, "little")
+            # Compared part by part, most significant first (phases, bumps, memories; registers; the rest): an
+            # image found greater early is not gathered further.
+            head = bytes(gather_head(raw)) + image_mem
+            least = best[:regs_at]
+            if head > least:
+                continue
+            regs = bytes(gather_regs(raw))
+            if head == least:
+                least = best[regs_at:rest_at]
+                if regs > least:
+                    continue
+                image = b"".join((head, regs, bytes(gather_rest(raw))))
+                if regs == least and image >= best:
+                    continue
+                best = image
+            else:
+                best = b"".join((head, regs, bytes(gather_rest(raw))))
         return best
 
+    def image_gathers(self) -> list:
+        """Per automorphism, the byte permutation of its images (``[]``: images need the state), built once."""
+        if self._gathers is None:
+            self._gathers = self._image_gathers()
+        return self._gathers
+
     def _image_gathers(self):
-        """Per automorphism, the byte permutation that encodes a state's image (``[]``: not a permutation)."""
+        """Per automorphism, the byte permutations that encode a state's image around its memories' (``[]``: not a
+        permutation): (automorphism, phases and bumps, the links, memory number -> image's 4 bytes)."""
         if self._aging or self._chan_code is None:
             return []
         legs, n = self.sem.legs, len(self.relevant_edges)
@@ -409,11 +478,11 @@ class Model:
             if any(pre_edge[f] not in position for f in self.relevant_edges):
                 return []
             src = [pre_leg[t] for t in range(legs)] + [legs + pre_leg[t] for t in range(legs)]
-            src += [2 * legs + k for k in range(4)]
             head = 2 * legs + 4
-            for block in range(3):  # registers, sent values, FIFOs
-                src += [head + block * n + position[pre_edge[f]] for f in self.relevant_edges]
-            out.append((auto, operator.itemgetter(*src), {}))
+            blocks = [[head + block * n + position[pre_edge[f]] for f in self.relevant_edges] for block in range(3)]
+            # phases and bumps (the memories' image is looked up); registers; sent values and FIFOs
+            out.append((auto, _picker(tuple(src)), _picker(tuple(blocks[0])), _picker(tuple(blocks[1] + blocks[2])),
+                        {}))
         return out
 
     def _image_mem_id(self, auto, mem_id: int) -> int:

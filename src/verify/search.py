@@ -3,7 +3,8 @@
 Breadth-first, so the first violation found of each property has a shortest
 path from the initial state. Each stored state costs a 16-byte key, one
 parent index and one event index; the frontier is the only level kept as full
-states. Counterexamples are rebuilt by replaying the parent chain's events.
+states (networks, or encodings where states carry message ages). Counterexamples
+are rebuilt by replaying the parent chain's events.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import tracemalloc
 from array import array
 from dataclasses import dataclass, field
 
-from hexnet.semantics import Event, EventKind, Percept
+from hexnet.semantics import Event, EventKind, NetState, Percept
 from hexnet.vocabulary import Phase
 from verify.model import Model, ModelState, digest
 
@@ -121,8 +122,14 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
     out.via.append(-1)
     if keep_graph:
         out.edges, out.enabled_classes = [], []
-    frontier: list[tuple[int, bytes]] = [(0, raw0)]  # encoded: a frontier state costs its encoding only
-    _observe(model, out, 0, s0, 0)
+    # No ages and one byte per FIFO (max_delay 0 or unbounded): successors are stepped and encoded as
+    # networks, sharing the parent's encoded parts (Model.successor, Model.encode_after), and a frontier
+    # state keeps its network and activations, not decoded again. Otherwise a frontier state is its encoding.
+    plain = model.plain and (not symmetric or bool(model.image_gathers()))
+    successor, encode_after = model.successor, model.encode_after
+    sem = model.sem
+    frontier: list[tuple] = [(0, raw0, s0.net, sem.activations(s0.net)) if plain else (0, raw0, None, None)]
+    _observe(model, out, 0, s0.net, 0)
     depth = 0
     # Time and memory are looked at every 16 expansions or transitions, not every 256 expansions: a
     # state of a wide network (40 legs: 40 successors, each new) can cost milliseconds and kilobytes.
@@ -130,7 +137,7 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
     cap = budget.max_states
     counter = 0
     pos = 0
-    nxt: list[tuple[int, bytes]] = []  # where a stop (budget or MemoryError) finds the level being expanded
+    nxt: list[tuple] = []  # where a stop (budget or MemoryError) finds the level being expanded
     try:
         while frontier:
             if budget.max_depth is not None and depth >= budget.max_depth:
@@ -140,8 +147,12 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
             nxt, pos = [], 0
             if met is not None:
                 met_before, met = met, set()
-            for pos, (i, raw) in enumerate(frontier):
-                s = model.decode(raw)
+            for pos, (i, raw, net, acts) in enumerate(frontier):
+                if net is None:
+                    s = model.decode(raw)
+                else:
+                    s = ModelState(net, ())
+                    sem.remember_activations(net, acts)  # what every event and step below asks first
                 counter += 1
                 if counter >= check_every:
                     counter = 0
@@ -153,12 +164,18 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
                     out.findings["no-deadlock"] = Finding(
                         "no-deadlock", "some step of the network or the robot is always possible", i, depth,
                         "nothing can happen but a bump or a slip: the network and the robot are stuck")
+                net = s.net
                 for n, ev in enumerate(events):
                     counter += 1
                     if counter >= check_every:
                         counter = 0
                         _stop_if_over(budget, out, t0, len(seen), len(frontier) - pos + len(nxt))
-                    t, overflow = model.step(s, ev)
+                    if plain:  # the network alone, its encoding from the parent's where they share parts
+                        tnet, overflow = successor(net, ev)
+                        t = None
+                    else:
+                        t, overflow = model.step(s, ev)
+                        tnet = t.net
                     out.transitions += 1
                     if overflow and "bounded-fifo" not in out.findings:
                         e = overflow[0]
@@ -167,13 +184,14 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
                             "bounded-fifo", f"{link.src} -> {link.dst} never holds more than "
                             f"{model.sem.capacity} messages", i, depth, "a send found the link's FIFO full", n)
                     if response_movers and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
-                        _bump_response(model, out, response_movers, i, depth, n, ev, t)
-                    traw = model.encode(t)
+                        _bump_response(model, out, response_movers, i, depth, n, ev,
+                                       ModelState(tnet, ()) if plain else t)
+                    traw = encode_after(net, raw, tnet) if plain else model.encode(t)
                     if met is not None:
                         if traw in met or traw in met_before:
                             continue  # met before: its key is stored already
                         met.add(traw)
-                    k = digest(orbit(t, traw))
+                    k = digest(orbit(t, traw))  # t is None only where orbit reads the encoding alone
                     if index is not None:
                         j = index.get(k, -1)
                         new = j < 0
@@ -187,8 +205,8 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
                             seen.add(k)  # type: ignore[union-attr]
                         out.parent.append(i)
                         out.via.append(n)
-                        nxt.append((j, traw))
-                        _observe(model, out, j, t, depth + 1)
+                        nxt.append((j, traw, tnet, sem.activations(tnet)) if plain else (j, traw, None, None))
+                        _observe(model, out, j, tnet, depth + 1)
                         if cap is not None and j + 1 >= cap:
                             out.complete, out.stopped_by = False, "max-states"
                             out.frontier = len(frontier) - pos + len(nxt)
@@ -253,12 +271,12 @@ def _over_budget(budget: Budget, out: Exploration, t0: float, states: int) -> st
     return None
 
 
-def _observe(model: Model, out: Exploration, i: int, s: ModelState, depth: int) -> None:
-    for v in model.violations(s.net):
+def _observe(model: Model, out: Exploration, i: int, net: NetState, depth: int) -> None:
+    for v in model.violations(net):
         key = v.name
         if key not in out.findings:
             out.findings[key] = Finding(v.name, v.text, i, depth)
-    support = tuple(k for k, p in enumerate(s.net.phase) if p is Phase.SUPPORT)
+    support = tuple(k for k, p in enumerate(net.phase) if p is Phase.SUPPORT)
     if support not in out.supports:
         out.supports[support] = i
         m = model.inv.margin(support)

@@ -81,12 +81,29 @@ def canonical(text: str | None, perm: tuple[int, ...] | None = None) -> str | No
 
 
 def _candidates(legs: int, adjacency: set[frozenset[int]]):
+    """The leg permutations but the identity that map adjacent legs onto adjacent legs, in lexicographic order
+    (``itertools.permutations``'): built leg by leg, a prefix that already breaks an adjacency is dropped."""
     if legs > MAX_LEGS:
         return
-    for perm in itertools.permutations(range(legs)):
-        if any(i != p for i, p in enumerate(perm)) and all(
-                frozenset(perm[i] for i in pair) in adjacency for pair in adjacency):
-            yield perm
+    before = [[j for j in range(i) if frozenset((i, j)) in adjacency] for i in range(legs)]  # adjacent, smaller
+    perm: list[int] = []
+    free = [True] * legs
+
+    def extend():
+        i = len(perm)
+        if i == legs:
+            if any(k != p for k, p in enumerate(perm)):
+                yield tuple(perm)
+            return
+        for t in range(legs):
+            if free[t] and all(frozenset((t, perm[j])) in adjacency for j in before[i]):
+                free[t] = False
+                perm.append(t)
+                yield from extend()
+                perm.pop()
+                free[t] = True
+
+    yield from extend()
 
 
 def automorphisms(model) -> SymmetryReport:
@@ -174,6 +191,8 @@ def _check_choices(model, auto: Automorphism, choices: dict | None = None) -> st
 
     ``choices`` remembers the choice per (raise_legs, memory, phases) across permutations: it reads
     nothing else of the state (the raise_legs' activation is set, the other memories are the start's).
+    Keys name the memory by its fields and the phases by their support bitmask (hashing memories and
+    phase tuples dominated this check).
     """
     sem = model.sem
     choices = {} if choices is None else choices
@@ -181,34 +200,52 @@ def _check_choices(model, auto: Automorphism, choices: dict | None = None) -> st
     base = model.initial().net
     base_image = apply_net(model, auto, base)
     groups = list(model._groups)
-    patterns = [tuple(Phase.SUPPORT if mask >> i & 1 else Phase.FREE for i in range(sem.legs))
-                for mask in range(1 << sem.legs)]
+    legs = sem.legs
+    patterns = [tuple(Phase.SUPPORT if mask >> i & 1 else Phase.FREE for i in range(legs))
+                for mask in range(1 << legs)]
+    image_mask = [0] * (1 << legs)  # the support bitmask of the mirrored situation's phases
+    for mask in range(1 << legs):
+        image_mask[mask] = sum(1 << t for i, t in enumerate(auto.legs) if mask >> i & 1)
+    images: dict[frozenset, set] = {}  # a choice -> its image under auto
+
+    def situations(key: tuple, net: NetState, k: int, m, acts: tuple[bool, ...]) -> list[frozenset]:
+        """The choices of raise_legs ``k`` with memory ``m`` (named by ``key``), per support bitmask."""
+        found = choices.get(key)
+        if found is None:
+            mem = _with(net, k, m, net.phase).mem
+            found = choices[key] = [
+                frozenset(sem._advance_candidates(_Situation(mem, phase), acts, k))  # type: ignore[arg-type]
+                for phase in patterns]
+        return found
+
     for k in sem.raisers:
         acts = list(sem.activations(base))
         acts[k] = True
         acts_t = tuple(acts)
+        k_image = auto.nodes[k]
         for gait, pending, group in itertools.product(gaits, [None, *gaits], groups):
             m = RaiseMemory(gait, group, Stage.LOWER, False, (), pending)
             m_image = _memory(model, auto, m)
-            for phase in patterns:
-                phase_image = [Phase.SUPPORT] * sem.legs
-                for i, t in enumerate(auto.legs):
-                    phase_image[t] = phase[i]
-                phase_image = tuple(phase_image)
-                key = (k, m, phase)
-                mine = choices.get(key)
-                if mine is None:
-                    mine = choices[key] = frozenset(sem._advance_candidates(_with(base, k, m, phase), acts_t, k))
-                key = (auto.nodes[k], m_image, phase_image)
-                got = choices.get(key)
-                if got is None:
-                    got = choices[key] = frozenset(sem._advance_candidates(
-                        _with(base_image, auto.nodes[k], m_image, phase_image), acts_t, auto.nodes[k]))
-                want = {_group(model, auto, g) for g in mine}
-                if want != got:
+            mine_all = situations((k, gait, pending, group), base, k, m, acts_t)
+            got_all = situations((k_image, m_image.gait, m_image.pending_gait, m_image.group), base_image, k_image,
+                                 m_image, acts_t)
+            for mask, mine in enumerate(mine_all):
+                want = images.get(mine)
+                if want is None:
+                    want = images[mine] = {_group(model, auto, g) for g in mine}
+                if want != got_all[image_mask[mask]]:
                     return (f"raise_legs' next group from {list(group)} in gait {pending or gait} "
                             "is not mapped onto the choice in the mirrored situation")
     return ""
+
+
+class _Situation:
+    """What raise_legs' choice reads of a state: the memories and the phases (a NetState costs more to build)."""
+
+    __slots__ = ("mem", "phase")
+
+    def __init__(self, mem: tuple, phase: tuple[Phase, ...]):
+        self.mem, self.phase = mem, phase
 
 
 def _with(net: NetState, k: int, m, phase) -> NetState:

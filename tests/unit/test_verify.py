@@ -154,3 +154,118 @@ def test_json_verdict_is_deterministic_outside_timing(hexapod):
     a.pop("timing"), b.pop("timing")
     assert a == b
     assert {"verdict", "properties", "states", "transitions", "depth", "mode", "backend", "assumptions"} <= set(a)
+
+
+def _reachable(model: Model, limit: int = 3000):
+    """(state, encoding) of the first ``limit`` states reachable breadth-first (exact encodings, no symmetry)."""
+    from collections import deque
+
+    s0 = model.initial()
+    raw0 = model.encode(s0)
+    seen, level, out = {raw0}, deque([(s0, raw0)]), []
+    while level and len(out) < limit:
+        s, raw = level.popleft()
+        out.append((s, raw))
+        for _, t, _ in model.successors(s):
+            traw = model.encode(t)
+            if traw not in seen:
+                seen.add(traw)
+                level.append((t, traw))
+    return out
+
+
+@pytest.mark.parametrize("path", ["spec/hexapod.yaml", "spec/dante2.yaml", "tests/specs/mutants/tiny_fifo.yaml"])
+def test_the_search_fast_path_steps_and_encodes_as_the_model_does(path):
+    """Model.successor and Model.encode_after (what the search uses where states carry no ages) give, on every
+    transition, the encoding and the overflows of Model.step and Model.encode, from the parent's own encoding."""
+    m = Model(hexnet.compile(hexnet.load(path)), symmetry=False)
+    assert m.plain
+    overflows = 0
+    for s, raw in _reachable(m):
+        for ev in m.events(s):
+            t, overflow = m.step(s, ev)
+            tnet, fast_overflow = m.successor(s.net, ev)
+            assert fast_overflow == overflow and not tnet.coalesced
+            assert m.encode_after(s.net, raw, tnet) == m.encode(t)
+            overflows += bool(overflow)
+    assert overflows or "tiny_fifo" not in path  # the one-message FIFOs overflow: that path is taken too
+
+
+def test_least_image_is_the_least_encoding_of_the_mapped_states():
+    """Model.orbit, comparing images part by part on the encoding, is the least encoding among the images that
+    verify.symmetry.apply builds from the state itself (Dante II's three automorphisms)."""
+    from verify.symmetry import apply
+
+    m = Model(hexnet.compile(hexnet.load("spec/dante2.yaml")))
+    assert len(m.symmetry.group) == 3 and m.image_gathers()
+    states = _reachable(m, 2000)
+    fixed = 0
+    for s, raw in states:
+        images = [m.encode(apply(m, a, s)) for a in m.symmetry.group]
+        assert m.orbit(s, raw) == min(raw, *images)
+        fixed += raw in images
+    assert 0 < fixed < len(states)  # states the group fixes and states it moves were both met
+
+
+def test_candidate_permutations_are_the_adjacency_preserving_ones():
+    """symmetry._candidates, built leg by leg, yields what filtering every permutation would, in its order."""
+    import itertools
+    import random
+
+    from verify.symmetry import _candidates
+
+    rng = random.Random(7)
+    for legs in range(1, 7):
+        for _ in range(15):
+            adjacency = {frozenset((i, j)) for i in range(legs) for j in range(i + 1, legs) if rng.random() < 0.5}
+            every = [p for p in itertools.permutations(range(legs)) if p != tuple(range(legs))
+                     and all(frozenset(p[i] for i in pair) in adjacency for pair in adjacency)]
+            assert list(_candidates(legs, adjacency)) == every
+
+
+def test_fast_state_construction_is_a_frozen_equal_net_state(hexapod):
+    """semantics._net_state builds what NetState(...) builds: equal, hashing alike, frozen, picklable."""
+    import dataclasses
+    import pickle
+
+    from hexnet.semantics import NetState, _net_state
+
+    s = Model(hexapod).initial().net
+    fields = (s.regs, s.out, s.chans, s.phase, s.bump, s.mem, s.coalesced)
+    fast = _net_state(*fields)
+    assert type(fast) is NetState and fast == NetState(*fields) == s and hash(fast) == hash(s)
+    assert pickle.loads(pickle.dumps(fast)) == s and dataclasses.replace(fast, coalesced=True).coalesced
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fast.regs = ()  # type: ignore[misc]
+
+
+def test_promela_for_pan_i_asserts_every_violation(no_support):
+    """translate(report_once=False), the model of SPIN's shortening run, has no once-only report flags."""
+    from verify.promela import translate
+
+    once = translate(no_support, Options(properties=("adjacent-never-both-free",))).text
+    every = translate(no_support, Options(properties=("adjacent-never-both-free",)), report_once=False).text
+    assert "!reported[0] && " in once and "reported[0] = 1;" in once
+    assert "!reported[" not in every and "reported[0] = 1;" not in every
+    assert every.count("assert(hx[") == once.count("assert(hx[") > 0
+
+
+def test_a_memory_error_while_stepping_is_a_partial_report():
+    """A MemoryError raised by the 41st step of the search (Model.successor, its step where states carry no
+    ages) ends it with the level being expanded reported as frontier, as a budget would."""
+    import itertools
+
+    m = Model(hexnet.compile(hexnet.load("tests/corpus/check/holds-2legs-000/spec.yaml")))
+    assert m.plain
+    calls = itertools.count()
+    successor = m.successor
+
+    def failing(net, event):
+        if next(calls) == 40:
+            raise MemoryError
+        return successor(net, event)
+
+    m.successor = failing  # type: ignore[method-assign]
+    ex = explore(m)
+    assert (ex.complete, ex.stopped_by) == (False, "memory")
+    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (29, 40, 10, 7)
