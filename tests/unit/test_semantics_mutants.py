@@ -17,8 +17,14 @@ HEXAPOD = ROOT / "tests" / "specs" / "hexapod_paper_literal.yaml"
 
 
 @pytest.fixture(scope="module")
-def sem():
-    return Semantics(hexnet.compile(hexnet.load(HEXAPOD)))
+def graph():
+    return hexnet.compile(hexnet.load(HEXAPOD))
+
+
+@pytest.fixture
+def sem(graph):
+    # Built per test, not per module: mutmut maps a test to Semantics.__init__ only if the test builds one.
+    return Semantics(graph)
 
 
 def _deliver_all(sem, s):
@@ -166,3 +172,64 @@ def test_a_send_into_a_full_fifo_cancels_exactly_the_undelivered_last_message():
                 nxt.append(model.step(s, ev)[0])
         level = nxt
     assert by_kind == {EventKind.DELIVER, EventKind.PERCEPT} and sticky
+
+
+def test_refused_events_say_why(sem):
+    s = sem.initial(quiescent=True)
+    with pytest.raises(SemanticsError, match=r"^nothing to deliver on link #3$"):
+        sem.step(s, Event.deliver(3))
+    with pytest.raises(SemanticsError, match=r"^raise_legs cannot advance to \[0, 1\] now$"):
+        sem.step(s, Event.advance("raise_legs", (0, 1)))
+    with pytest.raises(SemanticsError, match=r"^unknown gait 'zigzag'$"):
+        sem.step(s, Event.set_gait("raise_legs", "zigzag"))
+    with pytest.raises(SemanticsError, match=r"^percept clear is not possible on leg 0 now$"):
+        sem.step(s, Event.sense(Percept.CLEAR, 0))
+
+
+def test_a_gait_switch_waits_for_a_slipped_leg_of_the_new_gaits_group(sem):
+    """raise_legs placing wave's group (5,) with tripod pending: the switch goes to tripod's first group that
+    repeats no leg, (0, 2, 4) here, but not while leg 0, slipped, is still being placed."""
+    from dataclasses import replace
+
+    from hexnet.semantics import RaiseMemory, Stage
+
+    s = sem.initial(quiescent=True)
+    k = sem.index["raise_legs"]
+    first = next(g for g in sem.gait_groups["tripod"] if 5 not in g)
+    placing = RaiseMemory("wave", (5,), Stage.LOWER, False, (), "tripod")
+    mem = list(s.mem)
+    mem[k] = placing
+    ready = replace(s, mem=tuple(mem))
+    assert sem.active(ready, "raise_legs")
+    advances = [ev for ev in sem.enabled(ready, environment=False) if ev.kind is EventKind.ADVANCE]
+    assert [ev.group for ev in advances] == [first]
+    phase = list(ready.phase)
+    phase[first[0]] = Phase.LOWERING
+    slipped = replace(ready, phase=tuple(phase))
+    assert not [ev for ev in sem.enabled(slipped, environment=False) if ev.kind is EventKind.ADVANCE]
+
+
+def test_a_gait_switch_keeps_the_coalesced_mark(sem):
+    """A state that once coalesced stays marked through a change of raise_legs' memory (a gait switch)."""
+    from dataclasses import replace
+
+    s = sem.initial(quiescent=True)
+    switch = Event.set_gait("raise_legs", "tripod")
+    assert sem.step(replace(s, coalesced=True), switch).coalesced
+    assert not sem.step(s, switch).coalesced
+
+
+def test_without_remember_last_the_free_gait_may_lift_the_leg_it_just_recovered():
+    """remember_last: false on raise_legs: the next free-gait choice may repeat the group just recovered."""
+    sem = Semantics(hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "mutants" / "no_last_leg_memory.yaml")))
+    s = sem.initial(quiescent=True)
+    k = sem.index["raise_legs"]
+    for _ in range(600):
+        events = sem.enabled(s, environment=False)
+        adv = [ev for ev in events if ev.kind is EventKind.ADVANCE]
+        if adv and s.mem[k].group:
+            assert s.mem[k].group in [ev.group for ev in adv]
+            return
+        percepts = [ev for ev in events if ev.kind is EventKind.PERCEPT]
+        s = sem.step(s, (adv or percepts or events)[-1])
+    raise AssertionError("raise_legs never advanced twice")
