@@ -184,6 +184,8 @@ def test_refused_events_say_why(sem):
         sem.step(s, Event.set_gait("raise_legs", "zigzag"))
     with pytest.raises(SemanticsError, match=r"^percept clear is not possible on leg 0 now$"):
         sem.step(s, Event.sense(Percept.CLEAR, 0))
+    with pytest.raises(SemanticsError, match=r"^the operator does not exhibit 'move_body'$"):
+        sem.step(s, Event.operator("move_body", True))
 
 
 def test_a_gait_switch_waits_for_a_slipped_leg_of_the_new_gaits_group(sem):
