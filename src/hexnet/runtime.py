@@ -185,8 +185,7 @@ class Executor:
         self._fronts = tuple(h[0] + self.geometry.stride / 2 for h in self._homes)
         # A frame walker's free frame is carried by the frames' translation, which move_body drives.
         self._frame_walker = self.geometry.kind is GeometryKind.FRAME_WALKER
-        # (pitch, roll) -> levelled swing targets, or (None and) the sensors and phases to compute them from
-        self._fronts_for: tuple = (None, self._fronts, None, None)
+        self._fronts_for: tuple = (None, self._fronts)  # (pitch, roll, support height) -> levelled swing targets
         self._slopes_for: tuple = ((), (0.0, 0.0))  # (supporting feet's world positions, their plane's slopes)
         # Lever arms of roll and pitch increments: the farthest foot's reach from the body's centre.
         self._reach_x = max(abs(h[0]) for h in self._homes) + self.geometry.stride / 2 or 1.0
@@ -562,40 +561,24 @@ class Executor:
 
         The stride envelope is horizontal (gravity-levelled); with the body pitched, a body-frame
         front would land the foot ``height * sin(pitch)`` off it. Feet land at about the
-        supporting feet's mean body-frame height.
+        supporting feet's mean body-frame height. Remembered on all three inputs (pitch, roll
+        and that height): a new stance under the same attitude gets new targets.
         """
         body = s.body
-        key = (body.pitch, body.roll)
-        known = self._fronts_for
-        if known[0] == key:
-            if known[1] is None:  # noted by _note_fronts: made now from what they were noted with
-                fronts = self._fronts_of(known[2], known[3])
-                self._fronts_for = (known[0], fronts, None, None)
-                return fronts
-            return known[1]
-        fronts = self._fronts_of(s, self.state.phase)
-        self._fronts_for = (key, fronts, None, None)
-        return fronts
-
-    def _note_fronts(self, s: Sensors) -> None:
-        """What :meth:`_levelled_fronts` would leave remembered, for a tick that does not read them.
-
-        The remembered targets are only made when a later tick asks for them with the same key:
-        the same targets, from the same sensors and phases, as making them now.
-        """
-        body = s.body
-        key = (body.pitch, body.roll)
-        if self._fronts_for[0] != key:
-            self._fronts_for = (key, None, s, self.state.phase)
-
-    def _fronts_of(self, s: Sensors, phase: tuple[Phase, ...]) -> tuple[float, ...]:
-        body = s.body
-        if abs(body.pitch) < 1e-9:
+        pitch, roll = body.pitch, body.roll
+        if abs(pitch) < 1e-9:
             return self._fronts
-        cp, sp, cr, sr = math.cos(body.pitch), math.sin(body.pitch), math.cos(body.roll), math.sin(body.roll)
+        phase = self.state.phase
         zs = [L.foot[2] for leg, L in enumerate(s.legs) if phase[leg] is Phase.SUPPORT]
         z = sum(zs) / len(zs) if zs else -self.geometry.stride
-        return tuple((f - sp * sr * h[1] - sp * cr * z) / cp for f, h in zip(self._fronts, self._homes))
+        key = (pitch, roll, z)
+        known = self._fronts_for
+        if known[0] == key:
+            return known[1]
+        cp, sp, cr, sr = math.cos(pitch), math.sin(pitch), math.cos(roll), math.sin(roll)
+        fronts = tuple((f - sp * sr * h[1] - sp * cr * z) / cp for f, h in zip(self._fronts, self._homes))
+        self._fronts_for = (key, fronts)
+        return fronts
 
     def _swinging(self) -> tuple[int, ...]:
         """The free legs not bumped (the ones move_legs swings), per state."""
@@ -820,7 +803,6 @@ def _translate_free_frame(ctx: _Ctx, speed: float) -> None:
     ex = ctx.ex
     swinging = ex._swinging()
     if not swinging:
-        ex._note_fronts(ctx.sensors)
         return
     fronts = ex._levelled_fronts(ctx.sensors)
     step = speed * ctx.dt
@@ -834,7 +816,6 @@ def _move_legs(ctx: _Ctx, k: int) -> None:
     ex = ctx.ex
     swinging = ex._swinging()
     if not swinging:
-        ex._note_fronts(ctx.sensors)
         return
     fronts = ex._levelled_fronts(ctx.sensors)
     for leg in swinging:
