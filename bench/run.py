@@ -5,7 +5,8 @@ Reports the process wall time, the simulated time, their ratio, and the executor
 world shares the run itself measures (metrics.json, under "timing"). On a machine shared with
 other work the wall time says more about the neighbours than about hexnet, so the process's CPU
 time (user + system, from getrusage) and the ratio it gives are reported beside it, and
-``target.met_cpu`` says whether that ratio reaches the target. A run that exits with anything
+``target.met_cpu`` says whether that ratio reaches the target (``_best``: the fastest run's, the
+least disturbed by the neighbours). A run that exits with anything
 but 0 or 1 (findings) stops the benchmark with its stderr: it did not run, and timing it would
 report nonsense.
 """
@@ -62,9 +63,11 @@ def main() -> int:
         "timing": {"process_wall_s_median": round(wall, 3), "real_time_factor": round(sim_s / wall, 1),
                    "process_wall_s_best": round(min(walls), 3), "real_time_factor_best": round(sim_s / min(walls), 1),
                    "process_cpu_s_median": round(cpu, 3), "real_time_factor_cpu": round(sim_s / cpu, 1),
+                   "process_cpu_s_best": round(min(cpus), 3), "real_time_factor_cpu_best": round(sim_s / min(cpus), 1),
                    "us_per_tick": round(wall / last["ticks"] * 1e6, 1),
                    "executor_share": last["timing"]["executor_share"], "world_share": last["timing"]["world_share"]},
-        "target": {"real_time_factor": 500, "met": sim_s / wall >= 500, "met_cpu": sim_s / cpu >= 500},
+        "target": {"real_time_factor": 500, "met": sim_s / wall >= 500, "met_cpu": sim_s / cpu >= 500,
+                   "met_cpu_best": sim_s / min(cpus) >= 500},
     }, indent=2, sort_keys=True))
     return 0
 
