@@ -35,7 +35,7 @@ from typing import Protocol, Sequence
 from hexnet.errors import UsageError
 from hexnet.geometry import convex_hull, edges_margin, hull_edges, hull_margin
 from hexnet.spec.model import Geometry, GeometryKind, LegGeometry
-from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3, fast_record
+from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3, bump_thresholds, fast_record
 
 __all__ = ["HeightField", "JointLimits", "ArticulatedLeg", "FrameLeg", "Kinematics", "KinematicWorld",
            "natural_height", "bench_ticks", "GRAVITY", "CONTACT_STIFFNESS", "LIFT_THRESHOLD"]
@@ -473,10 +473,7 @@ class KinematicWorld:
             self._speeds = [self.default_foot_speed] * n
         bumps = command.bump_force
         if bumps is not self._bump_src:
-            if bumps and len(bumps) != n:
-                raise UsageError(f"the command has {len(bumps)} bump thresholds for {n} legs")
-            self._bump_src = bumps
-            self._bump_at = [float(v) for v in bumps] if bumps else [self.bump_force] * n
+            self._bump_src, self._bump_at = bumps, bump_thresholds(bumps, n, self.bump_force)
 
     def crumble(self, leg: int, drop: float = 0.01) -> bool:
         """The foothold under a planted foot gives way (a fault): the foot loses its hold and contact.

@@ -20,7 +20,9 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
-__all__ = ["Vec3", "LegSensors", "BodySensors", "Sensors", "Command", "World"]
+from hexnet.errors import UsageError
+
+__all__ = ["Vec3", "LegSensors", "BodySensors", "Sensors", "Command", "World", "bump_thresholds"]
 
 Vec3 = tuple[float, float, float]
 
@@ -99,6 +101,13 @@ class World(Protocol):
     def step(self, dt: float) -> Sensors:
         """Advance by ``dt`` seconds (a world may integrate finer inside) and return the new sensors."""
         ...
+
+
+def bump_thresholds(values: list[float], legs: int, default: float) -> list[float]:
+    """Per-leg bump thresholds (N) from a command's ``bump_force``; empty: ``default`` for every leg."""
+    if values and len(values) != legs:
+        raise UsageError(f"the command has {len(values)} bump thresholds for {legs} legs")
+    return [float(v) for v in values] if values else [default] * legs
 
 
 def fast_record(cls: type, names: tuple[str, ...]):

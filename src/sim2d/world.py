@@ -81,7 +81,7 @@ from hexnet.errors import UsageError
 from hexnet.geometry import margin
 from hexnet.kinematics import GRAVITY, natural_height
 from hexnet.spec.model import Geometry, GeometryKind
-from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3
+from hexnet.world import BodySensors, Command, LegSensors, Sensors, Vec3, bump_thresholds
 
 from sim2d.ground import FEET_CATEGORY, Ground, HeightField, Patch, plane_filter
 from sim2d.legs import FOOT_RADIUS, LegBodies, PlanarLeg, PlanarLimits
@@ -288,10 +288,7 @@ class Sim2dWorld:
             self._speeds = [self.default_foot_speed] * n
         bumps = command.bump_force
         if bumps is not self._bump_src:
-            if bumps and len(bumps) != n:
-                raise UsageError(f"the command has {len(bumps)} bump thresholds for {n} legs")
-            self._bump_src = bumps
-            self._bump_at = [float(v) for v in bumps] if bumps else [self.bump_force] * n
+            self._bump_src, self._bump_at = bumps, bump_thresholds(bumps, n, self.bump_force)
         for leg, (x, z) in enumerate(targets):
             self._reach[leg] = self.kin[leg].ik(x, z + FOOT_RADIUS)[2]
             dx, dz = x - old[leg][0], z - old[leg][1]
