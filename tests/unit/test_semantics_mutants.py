@@ -186,6 +186,8 @@ def test_refused_events_say_why(sem):
         sem.step(s, Event.sense(Percept.CLEAR, 0))
     with pytest.raises(SemanticsError, match=r"^the operator does not exhibit 'move_body'$"):
         sem.step(s, Event.operator("move_body", True))
+    with pytest.raises(SemanticsError, match=r"^unknown gait 'zigzag'$"):
+        sem.initial("zigzag")
 
 
 def test_a_gait_switch_waits_for_a_slipped_leg_of_the_new_gaits_group(sem):
@@ -235,3 +237,11 @@ def test_without_remember_last_the_free_gait_may_lift_the_leg_it_just_recovered(
         percepts = [ev for ev in events if ev.kind is EventKind.PERCEPT]
         s = sem.step(s, (adv or percepts or events)[-1])
     raise AssertionError("raise_legs never advanced twice")
+
+
+def test_raise_legs_without_a_gait_parameter_starts_in_the_free_gait():
+    """mini's raise_legs declares no gait: it starts in the free gait (not in a gait named after nothing),
+    with a single supporting leg as its first group."""
+    sem = Semantics(hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "mini.yaml")))
+    m = sem.initial(quiescent=True).mem[sem.index["raise_legs"]]
+    assert (m.gait, m.group) == ("free", (0,))
