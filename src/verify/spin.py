@@ -100,6 +100,7 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
         pan_flags = [f for f in pan_flags if f not in ("-c0", "-e")] + ["-c1"]
     stats = {"states": 0, "transitions": 0, "depth": 0}
     findings: dict[str, tuple] = {}
+    not_shortest: list[str] = []  # violated properties whose trail the budget left depth-first
     disagreements: list[str] = []
     complete, stopped_by = True, None
     with tempfile.TemporaryDirectory(prefix="hexnet-spin-") as tmp:
@@ -141,13 +142,17 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
                     depths[prop] = at
             phases["replay_s"] = time.perf_counter() - t
             t = time.perf_counter()
-            for k, (prop, at) in enumerate(depths.items()):  # a shortest trail per violated property
-                flags = [*gcc_flags, *SHORTEST_GCC_FLAGS]
-                short = _shortest(graph, options, prop, at, os.path.join(tmp, f"shortest{k}"), deadline, flags)
-                if short is None:
-                    disagreements.append(f"{prop}: pan -i found no trail within the depth of the first one")
-                else:
-                    findings[prop] = short
+            try:
+                for k, (prop, at) in enumerate(depths.items()):  # a shortest trail per violated property
+                    flags = [*gcc_flags, *SHORTEST_GCC_FLAGS]
+                    short = _shortest(graph, options, prop, at, os.path.join(tmp, f"shortest{k}"), deadline, flags)
+                    if short is None:
+                        disagreements.append(f"{prop}: pan -i found no trail within the depth of the first one")
+                    else:
+                        findings[prop] = short
+                        depths[prop] = -1  # shortened
+            except _Timeout:  # the verdicts stand; the trails not shortened yet are the depth-first ones
+                not_shortest = [prop for prop, at in depths.items() if at >= 0]
             phases["shortest_s"] = time.perf_counter() - t
         except _Timeout:
             complete, stopped_by = False, "timeout"
@@ -171,6 +176,8 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
                 "bytes_per_state": stats.get("vector")}
     extra: dict = {"spin": {"spin_flags": list(SPIN_FLAGS), "gcc_flags": gcc_flags, "pan_flags": pan_flags,
                             "not_covered": [] if options.properties else [p for p in known if p not in pm.properties]}}
+    if not_shortest:
+        extra["spin"]["not_shortest"] = not_shortest
     if disagreements:
         extra["spin"]["disagreements"] = disagreements
     return SpinVerdict(verdict, results, stats["states"], stats["transitions"], stats["depth"], options.mode.value,

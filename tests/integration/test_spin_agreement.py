@@ -139,3 +139,23 @@ def test_backends_agree_on_random_small_networks(config, data):
           "states")
     for p in native.properties:
         event(f"{p.name} {'holds' if p.holds else 'violated'}")
+
+
+def test_a_budget_spent_while_shortening_keeps_the_verdicts(monkeypatch):
+    """If the time runs out in the shortening run (pan -i), the search's verdicts stand and the trail is the
+    depth-first one, still valid, and named as not shortest."""
+    import verify.spin as spin_backend
+
+    def out_of_time(*args, **kwargs):
+        raise spin_backend._Timeout
+
+    monkeypatch.setattr(spin_backend, "_shortest", out_of_time)
+    graph = hexnet.compile(hexnet.load(MUTANTS / "no_support.yaml"))
+    options = Options(properties=SAFETY)
+    v = _spin(graph, options)
+    assert v.coverage["complete"] and v.extra["spin"]["not_shortest"] == ["adjacent-never-both-free", "cog-in-support"]
+    assert {p.name: p.holds for p in v.properties} == {p.name: p.holds for p in check(graph, options).properties}
+    model = Model(graph, symmetry=False)
+    for p in v.properties:
+        if p.holds is False:
+            assert_replays(model, p)
