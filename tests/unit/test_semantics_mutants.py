@@ -245,3 +245,13 @@ def test_raise_legs_without_a_gait_parameter_starts_in_the_free_gait():
     sem = Semantics(hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "mini.yaml")))
     m = sem.initial(quiescent=True).mem[sem.index["raise_legs"]]
     assert (m.gait, m.group) == ("free", (0,))
+
+
+def test_a_network_that_oscillates_within_a_synchronous_step_is_refused_with_its_reason():
+    """arbitration_exhibit: contact_leg exhibits free_leg, which inhibits it back; delivered synchronously the
+    messages never come to rest."""
+    from hexnet.semantics import Mode
+
+    g = hexnet.compile(hexnet.load(ROOT / "tests" / "specs" / "mutants" / "arbitration_exhibit.yaml"))
+    with pytest.raises(SemanticsError, match=r"^the network does not settle: its messages oscillate within one step$"):
+        Semantics(g, Mode.SYNC).initial()
