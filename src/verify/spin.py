@@ -14,7 +14,10 @@ trails are valid but not shortest; each violated property then gets a shortest o
 and REACH re-explores a state met again at a smaller depth, so the last trail is a
 shortest one) within the depth of the first trail. That costs one more compile per
 violated property. (``-DBFS`` would give shortest trails in one search, but it
-refuses the model's ``hidden`` scratch variables and report flags.)
+refuses the model's ``hidden`` scratch variables and report flags.) With
+``first_violation`` the trail is left as found (named in ``not_shortest``):
+shortening searches all of the space below its depth, which on an unbounded-delay
+model is the very search ``first_violation`` is there to avoid.
 
 Budgets: ``timeout`` bounds the whole run (then every undecided property is
 ``None``); ``max_memory`` becomes pan's ``-DMEMLIM``; ``max_depth`` its ``-m``;
@@ -142,17 +145,21 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
                     depths[prop] = at
             phases["replay_s"] = time.perf_counter() - t
             t = time.perf_counter()
-            try:
-                for k, (prop, at) in enumerate(depths.items()):  # a shortest trail per violated property
-                    flags = [*gcc_flags, *SHORTEST_GCC_FLAGS]
-                    short = _shortest(graph, options, prop, at, os.path.join(tmp, f"shortest{k}"), deadline, flags)
-                    if short is None:
-                        disagreements.append(f"{prop}: pan -i found no trail within the depth of the first one")
-                    else:
-                        findings[prop] = short
-                        depths[prop] = -1  # shortened
-            except _Timeout:  # the verdicts stand; the trails not shortened yet are the depth-first ones
-                not_shortest = [prop for prop, at in depths.items() if at >= 0]
+            if options.first_violation:  # asked for the first trail: shortening would search the whole space below it
+                not_shortest = list(depths)
+            else:
+                try:
+                    for k, (prop, at) in enumerate(depths.items()):  # a shortest trail per violated property
+                        flags = [*gcc_flags, *SHORTEST_GCC_FLAGS]
+                        short = _shortest(graph, options, prop, at, os.path.join(tmp, f"shortest{k}"), deadline,
+                                          flags)
+                        if short is None:
+                            disagreements.append(f"{prop}: pan -i found no trail within the depth of the first one")
+                        else:
+                            findings[prop] = short
+                            depths[prop] = -1  # shortened
+                except _Timeout:  # the verdicts stand; the trails not shortened yet are the depth-first ones
+                    not_shortest = [prop for prop, at in depths.items() if at >= 0]
             phases["shortest_s"] = time.perf_counter() - t
         except _Timeout:
             complete, stopped_by = False, "timeout"

@@ -80,6 +80,7 @@ def test_spin_unbounded_delay_violation_replays_natively():
     options = Options(properties=("free-contact-exclusive",), max_delay=None, first_violation=True)
     spin = check_spin(g, options)
     assert spin.verdict == "violated" and spin.max_delay is None
+    assert spin.extra["spin"]["not_shortest"] == ["free-contact-exclusive"]  # left as found: not searched below
     assert_replays(Model(g, max_delay=None), spin.properties[0])
 
 
