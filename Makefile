@@ -12,7 +12,7 @@ help:
 	@echo "make test   - create .venv, install, run the whole test suite"
 	@echo "make bench  - run the benchmarks under bench/ (JSON on stdout)"
 	@echo "make soak   - long campaigns: 5,000 random networks (2 to 8 legs) against the reference explorer, 306 native vs SPIN, max_delay 1"
-	@echo "make mutation - mutation testing of hexnet.semantics and verify.search with mutmut, one worker (docs/mutation.md)"
+	@echo "make mutation - mutation testing of hexnet.semantics, verify.model and verify.search with mutmut, one worker (docs/mutation.md)"
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
