@@ -699,31 +699,8 @@ class Semantics:
                 touched.append(k)
         return (mem if new_mem is None else tuple(new_mem)), touched
 
-    def _desired_of(self, state: NetState, acts: tuple[bool, ...], senders: Iterable[int]) -> tuple[bool, ...]:
-        """``desired`` recomputed for the out-links of ``senders`` only; the rest keep what was sent.
-
-        Exact when every other sender's activation, memory and observed percepts are unchanged,
-        since after each settle every link carries what its sender wants.
-        """
-        out = list(state.out)
-        for k in senders:
-            if not acts[k]:
-                for e in self.out_edges[k]:
-                    out[e] = False
-                continue
-            v = None
-            for e in self.out_edges[k]:
-                cond = self.conditions[e]
-                if cond is None:
-                    out[e] = True
-                else:
-                    if v is None:
-                        v = _View(self, state, k, acts)
-                    out[e] = bool(cond(v))
-        return tuple(out)
-
-    def _send(self, state: NetState, acts: tuple[bool, ...], senders: Iterable[int] | None = None) -> NetState:
-        want = self.desired(state, acts) if senders is None else self._desired_of(state, acts, senders)
+    def _send(self, state: NetState, acts: tuple[bool, ...]) -> NetState:
+        want = self.desired(state, acts)
         if want == state.out:
             return state
         chans = list(state.chans)
@@ -809,19 +786,13 @@ class Semantics:
             out = tuple(new_out)
         return _net_state(regs, out, tuple(chans), before.phase, before.bump, mem, coalesced)
 
-    def _settle(self, state: NetState, before: NetState | None = None) -> NetState:
+    def _settle(self, state: NetState) -> NetState:
         if self.mode is Mode.ASYNC:
             # Registers do not change without a delivery, so activations are fixed; no memory rule
             # reads another memory, so one normalisation and one round of sends reach the fixpoint.
+            # (A delivery settles through _settle_delivery, which re-sends only what it can change.)
             acts = self.activations(state)
-            normal = self._normalize(state, acts)
-            senders = None
-            if before is not None and before.phase == state.phase and before.bump == state.bump:
-                # A delivery: only senders whose activation or memory changed can want new values.
-                old_acts = self.activations(before)
-                nm, bm = normal.mem, before.mem
-                senders = [k for k in range(len(acts)) if acts[k] != old_acts[k] or (nm[k] is not bm[k] and nm[k] != bm[k])]
-            return self._send(normal, acts, senders)
+            return self._send(self._normalize(state, acts), acts)
         for _ in range(1000):
             acts = self.activations(state)
             before = state
