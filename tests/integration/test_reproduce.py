@@ -54,6 +54,8 @@ def test_quick_reproduce_effects_point_the_paper_s_way(quick):
     assert all(s["tripod_share_rough"] <= s["tripod_share_clear"] for s in seeds)
     for s in seeds:
         assert s["lift"]["mean_high_m"] > s["lift"]["mean_low_m"]
+    d = res["dante"]  # Dante II walks by frames down the slope near the paper's 0.51 m/min (it stalled once)
+    assert 0.3 < d["speed_m_per_min"] <= 0.67 and not d["tipped_over"] and d["violations"] == 0
 
 
 def test_same_seed_same_results(quick):
