@@ -10,6 +10,7 @@ lazily, so ``hexnet lint`` stays fast.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import re
 import sys
@@ -434,6 +435,9 @@ def cmd_run(args) -> int:
                                 "switches": [list(s) for s in args.switch_at],
                                 **({"planners": args.planner, "set_at": [list(a) for a in args.set_at]}
                                    if host is not None else {})})
+        # The walk's records (tens of thousands of ticks) live until the process exits: moved out of
+        # the collector's sight, so the collections that writing them out triggers do not scan them again.
+        gc.freeze()
         written = write_outputs(result, args.out, terrain=terrain, plots=not args.no_plots)
         if recorder is not None:
             written.append(recorder.close())

@@ -82,8 +82,6 @@ class NetGraph:
     __slots__ = ("spec", "_nodes", "_edges", "_by_id", "_in", "_out", "_by_name", "_by_leg", "_nx")
 
     def __init__(self, spec: Spec, network: Network):
-        import networkx as nx
-
         self.spec = spec
         self._nodes = network.nodes
         self._edges = network.edges
@@ -96,19 +94,31 @@ class NetGraph:
             self._by_name.setdefault(n.name, []).append(n)
             if n.leg is not None:
                 self._by_leg.setdefault(n.leg, []).append(n)
-        g = nx.MultiDiGraph(name=spec.name)
-        for n in network.nodes:
-            g.add_node(n.id, data=n)
         for e in network.edges:
             self._in[e.dst].append(e)
             self._out[e.src].append(e)
+        self._nx: nx.MultiDiGraph | None = None
+
+    def _build_nx(self) -> nx.MultiDiGraph:
+        import networkx as nx
+
+        g = nx.MultiDiGraph(name=self.spec.name)
+        for n in self._nodes:
+            g.add_node(n.id, data=n)
+        for e in self._edges:
             g.add_edge(e.src, e.dst, key=e.index, data=e)
-        self._nx = nx.freeze(g)
+        return nx.freeze(g)
 
     # -- the graph ---------------------------------------------------------------------------
     @property
     def nx(self) -> nx.MultiDiGraph:
-        """The underlying (frozen) networkx graph, for algorithms; payloads under ``data``."""
+        """The underlying (frozen) networkx graph, for algorithms; payloads under ``data``.
+
+        Built on first use: walking and checking read the facade's own indexes, and a run
+        should not pay for importing networkx and building a graph it never asks for.
+        """
+        if self._nx is None:
+            self._nx = self._build_nx()
         return self._nx
 
     @property
