@@ -271,10 +271,19 @@ def _stamp(layer: np.ndarray, origin: tuple[float, float], cell: float, x: np.nd
                 r = radius[idx]
                 r2 = (r * r)[:, None, None]
                 d2 = (dy * dy)[:, :, None] + (dx * dx)[:, None, :]  # (rocks, rows, columns)
+                if not edge:
+                    # Every node of these squares is on the grid: evaluated all, without selecting
+                    # (cheaper than the selections), a node outside the rock (q <= 0) adding 0, which
+                    # leaves the layer (0 or more) as it is.
+                    q = 1.0 - d2 / r2
+                    np.maximum(q, 0.0, out=q)
+                    np.sqrt(q, out=q)
+                    q *= height[idx][:, None, None]
+                    np.maximum.at(flat, (base[idx][:, None, None] + box).reshape(-1), q.reshape(-1))
+                    continue
                 near = d2 < r2
-                if edge:
-                    near &= ((jj >= 0) & (jj < ny))[:, :, None]
-                    near &= ((ii >= 0) & (ii < nx))[:, None, :]
+                near &= ((jj >= 0) & (jj < ny))[:, :, None]
+                near &= ((ii >= 0) & (ii < nx))[:, None, :]
                 q = 1.0 - d2[near] / np.broadcast_to(r2, near.shape)[near]
                 node = (base[idx][:, None, None] + box)[near]
                 z = np.broadcast_to(height[idx][:, None, None], near.shape)[near]
