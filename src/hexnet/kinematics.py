@@ -448,7 +448,6 @@ class KinematicWorld:
         self._shares: list[float] = []
         self._fit_key: tuple | None = None  # inputs of the last posture fit that left the pose as it is
         self._lifted: list[int] = []  # feet released in the current inner step
-        self._merged = False  # the current inner step moved the body together with the pose
         self._world_feet: list[Vec3 | None] = [None] * n  # the last world position tuple reported per foot
         self._update_joints(range(n))
         self._statics()
@@ -622,13 +621,12 @@ class KinematicWorld:
         # is above where the others hold it lets go.
         self._lifted = lifted = []
         support = [i for i in range(n) if planted[i]]
-        v = self._body_speed
-        self._merged = False
         if support:
-            self._settle(support, v * dt)
-        # 1. Body motion (unless posture already made it, see _apply_pose).
-        fresh = self._merged  # the statics hold for the final pose (the body moved and nothing planted since)
-        if not fresh and v != 0.0 and len(support) >= 3:
+            self._settle(support)
+        # 1. Body motion.
+        v = self._body_speed
+        fresh = False  # the statics hold for the final pose (the body moved and nothing planted since)
+        if v != 0.0 and len(support) >= 3:
             fresh = self._move_body(v * dt, support)
         # 2. Swing.
         press = self._press
@@ -690,27 +688,12 @@ class KinematicWorld:
                 self._limit[i] = True
             return False
         x0 = self._x
-        self._x = x0 + d
-        trial = self._trial(support)
-        reach = self._reach
-        blocked = [i for i, _fb, _joints, ok in trial if not ok and reach[i]]
-        if blocked:
-            self._x = x0
-            for i in blocked:
-                self._limit[i] = True
-            return False
-        if self._statics() < 0:
-            self._x = x0
-            return False
-        self._commit(trial)
-        return True
-
-    def _trial(self, support: list[int]) -> list[tuple[int, Vec3, tuple, bool]]:
-        """``(leg, body-frame foot, joints, reachable)`` of each planted foot in the current pose, not applied."""
+        self._x = X = x0 + d
+        blocked = []
         trial = []
         r00, r01, r02, r11, r12, r20, r21, r22 = self._r
-        X, Y, Z = self._x, self._y, self._z
-        fx, fy, fz, jcache, solvers = self._fx, self._fy, self._fz, self._jcache, self._solvers
+        Y, Z = self._y, self._z
+        fx, fy, fz, jcache, solvers, reach = self._fx, self._fy, self._fz, self._jcache, self._solvers, self._reach
         for i in support:
             dx, dy, dz = fx[i] - X, fy[i] - Y, fz[i] - Z  # _to_body and _ik_cached, inlined
             fb = (r00 * dx + r20 * dz, r01 * dx + r11 * dy + r21 * dz, r02 * dx + r12 * dy + r22 * dz)
@@ -720,31 +703,21 @@ class KinematicWorld:
             else:
                 joints, ok = solvers[i].ik(fb)
                 jcache[i] = (fb, joints, ok)
+            if not ok and reach[i]:
+                blocked.append(i)
             trial.append((i, fb, joints, ok))
-        return trial
-
-    def _commit(self, trial: list[tuple[int, Vec3, tuple, bool]]) -> None:
-        foot_b, joints, reach = self._foot_b, self._joints, self._reach
-        for i, fb, q, ok in trial:
-            foot_b[i], joints[i], reach[i] = fb, q, ok
-
-    def _move_with_pose(self, d: float, support: list[int]) -> bool:
-        """Posture and body motion in one (steps 0 and 1 together), if every planted foot reaches and the CoG holds.
-
-        Called with the fitted pose just set. Taking the pose and then the move, each checked on its
-        own, gives the same floats whenever the pose alone keeps every foot in reach; a pose that
-        only the move brings back into reach is taken whole here. Else nothing is applied and the
-        two steps are taken one after the other. Saves the pose's own inverse kinematics.
-        """
-        if self._frame_walker and len({self._frame_of[i] for i in support}) > 1:
+        if blocked:
+            self._x = x0
+            for i in blocked:
+                self._limit[i] = True
             return False
-        x0 = self._x
-        self._x = x0 + d
-        trial = self._trial(support)
-        if not all([ok for _i, _fb, _q, ok in trial]) or self._statics() < 0:
+        if self._statics() < 0:
             self._x = x0
             return False
-        self._commit(trial)
+        for i, fb, joints, ok in trial:
+            self._foot_b[i] = fb
+            self._joints[i] = joints
+            self._reach[i] = ok
         return True
 
     def _swing(self, i: int, dt: float) -> bool:
@@ -808,7 +781,7 @@ class KinematicWorld:
         self._contact[i] = nz - ph <= _CONTACT_EPS
         return frac == 1.0
 
-    def _settle(self, support: list[int], move: float = 0.0) -> bool:
+    def _settle(self, support: list[int]) -> bool:
         """Posture (steps 0 and 4): fit the pose to the planted feet, releasing the ones that let go.
 
         A planted foot lets go when its reference is more than :data:`LIFT_THRESHOLD` above where
@@ -821,8 +794,7 @@ class KinematicWorld:
         reference did not rise never lets go (a leg pushing down tilts the body, it does not
         release the others). So a reference raised on one leg (or on a tripod) lifts those feet,
         and the same rise on every leg lowers the body. Removes released legs from ``support``
-        (and unplants them); True if the pose changed. ``move`` (m along x) is the body motion of
-        step 1, taken with the pose when it can be (:meth:`_move_with_pose`; then ``_merged`` is set).
+        (and unplants them); True if the pose changed.
         """
         targets = self._targets
         key = (tuple(support), tuple([targets[i][2] for i in support]), self._x if self._sp else 0.0, self._z,
@@ -871,7 +843,7 @@ class KinematicWorld:
             released = True
             if not support:
                 return False
-        moved = self._apply_pose(z, roll, pitch, support, move)
+        moved = self._apply_pose(z, roll, pitch, support)
         self._fit_key = key if not moved and not released else None
         return moved
 
@@ -961,11 +933,8 @@ class KinematicWorld:
                     out.append((i, -f, -f / (1 - lev)))
         return Z, roll, pitch, out, inv is not None
 
-    def _apply_pose(self, z: float, roll: float, pitch: float, support: list[int], move: float = 0.0) -> bool:
-        """Move the body to the fitted pose, or as far towards it as keeps the planted feet reachable.
-
-        With ``move`` the body's step-1 motion is tried together with the pose (:meth:`_move_with_pose`).
-        """
+    def _apply_pose(self, z: float, roll: float, pitch: float, support: list[int]) -> bool:
+        """Move the body to the fitted pose, or as far towards it as keeps the planted feet reachable."""
         z0, r0, p0 = self._z, self._roll, self._pitch
         if abs(z - z0) < 1e-12 and abs(roll - r0) < 1e-12 and abs(pitch - p0) < 1e-12:
             self._update_joints(support)  # newly planted feet; the others hit the IK cache
@@ -975,9 +944,6 @@ class KinematicWorld:
         # The whole way first (t = 1, spelled as the bisection's poses are, so the same floats).
         self._z, self._roll, self._pitch = z0 + 1.0 * (z - z0), r0 + 1.0 * (roll - r0), p0 + 1.0 * (pitch - p0)
         self._set_rotation()
-        if move != 0.0 and len(support) >= 3 and self._move_with_pose(move, support):
-            self._merged = True
-            return True
         self._update_joints(support)
         if all([reach[i] or not ok for i, ok in zip(support, was)]):
             return True
