@@ -1,7 +1,8 @@
 """A run's trace: what happened each control tick, in a form plots and metrics read.
 
 Written as JSON lines (one header line, then one line per tick) so a run can
-be compared byte for byte (floats are rounded to 0.1 mm / 1 mrad / 1 ms).
+be compared byte for byte (floats are rounded to 0.1 mm / 1 mrad / 1 ms and written in fixed
+point: ``0.5000``).
 """
 
 from __future__ import annotations
@@ -43,30 +44,24 @@ class Tick:
                 "events": list(self.events), "bumps": list(self.bumps)}
 
     def to_line(self, cache: dict | None = None) -> str:
-        """``json.dumps(self.to_json(), sort_keys=True)``, byte for byte, without building the dict.
+        """This tick as one JSON line: the values of ``json.dumps(self.to_json(), sort_keys=True)``.
 
-        Written out by hand because a long run writes tens of thousands of ticks; a test holds
-        it to the ``json`` module's output. Floats are spelled as :func:`_spell4` does, inline;
-        a value outside its fast path (an int, inf, nan, a huge value) sends the whole line to
-        ``json`` itself. ``cache`` (a dict shared by the lines of one trace) remembers how each
-        foot position tuple and each contact, phase, bump, event and gait pattern was spelled.
+        Floats are written in fixed point at the trace's precision (``%.4f``, the time ``%.3f``),
+        so ``0.5`` reads ``0.5000``: the same number as ``round(v, 4)`` once parsed (both round the
+        exact binary value to 4 decimals), spelled without ``repr``'s shortest-round-trip search,
+        which made writing a long run's trace cost most of a second. A value outside the fast path
+        (an int, inf, nan, a huge value) sends the whole line to ``json`` itself. ``cache`` (a dict
+        shared by the lines of one trace) remembers how each foot position tuple and each contact,
+        phase, bump, event and gait pattern was spelled. A test holds the lines to ``json``'s values.
         """
         if cache is None:
             cache = {}
-        nums = []
-        add = nums.append
         x, y, z = self.body
-        for v in (x, y, z, self.margin, self.pitch, self.roll):
-            if type(v) is float and -1e11 < v < 1e11:
-                text = ("%.4f" % v).rstrip("0")
-                add(text + "0" if text[-1] == "." else text)
-            else:
-                return json.dumps(self.to_json(), sort_keys=True)
-        t = self.t
-        if type(t) is float and -1e11 < t < 1e11:
-            text = ("%.3f" % t).rstrip("0")
-            t_text = text + "0" if text[-1] == "." else text
-        else:
+        m, p, r, t = self.margin, self.pitch, self.roll, self.t
+        if not (type(x) is float and type(y) is float and type(z) is float and type(m) is float
+                and type(p) is float and type(r) is float and type(t) is float and -1e11 < x < 1e11
+                and -1e11 < y < 1e11 and -1e11 < z < 1e11 and -1e11 < m < 1e11 and -1e11 < p < 1e11
+                and -1e11 < r < 1e11 and -1e11 < t < 1e11):
             return json.dumps(self.to_json(), sort_keys=True)
         feet = []
         for f in self.feet:
@@ -75,14 +70,9 @@ class Tick:
             if seen is not None and seen[0] is f:
                 feet.append(seen[1])
                 continue
-            spelled = []
-            for v in f:
-                if type(v) is float and -1e11 < v < 1e11:
-                    text = ("%.4f" % v).rstrip("0")
-                    spelled.append(text + "0" if text[-1] == "." else text)
-                else:
-                    return json.dumps(self.to_json(), sort_keys=True)
-            text = "[" + ", ".join(spelled) + "]"
+            if len(f) != 3 or not all([type(v) is float and -1e11 < v < 1e11 for v in f]):
+                return json.dumps(self.to_json(), sort_keys=True)
+            text = "[%.4f, %.4f, %.4f]" % f
             cache[id(f)] = (f, text)  # keeps f alive, so its id is not reused meanwhile
             feet.append(text)
         # The other fields' patterns recur from tick to tick: spelled once per trace (keyed by value,
@@ -92,11 +82,10 @@ class Tick:
         if rest is None:
             rest = cache[key] = (
                 ", ".join([str(int(b)) for b in self.bumps]), ", ".join(["1" if c else "0" for c in self.contact]),
-                ", ".join(map(_quote, self.events)), _quote(self.gait), ", ".join([str(int(p)) for p in self.phase]))
-        return ('{"body": [%s, %s, %s], "bumps": [%s], "contact": [%s], "events": [%s], "feet": [%s], "gait": %s, '
-                '"margin": %s, "phase": [%s], "pitch": %s, "roll": %s, "t": %s}'
-                % (nums[0], nums[1], nums[2], rest[0], rest[1], rest[2], ", ".join(feet), rest[3], nums[3], rest[4],
-                   nums[4], nums[5], t_text))
+                ", ".join(map(_quote, self.events)), _quote(self.gait), ", ".join([str(int(q)) for q in self.phase]))
+        return ('{"body": [%.4f, %.4f, %.4f], "bumps": [%s], "contact": [%s], "events": [%s], "feet": [%s], '
+                '"gait": %s, "margin": %.4f, "phase": [%s], "pitch": %.4f, "roll": %.4f, "t": %.3f}'
+                % (x, y, z, rest[0], rest[1], rest[2], ", ".join(feet), rest[3], m, rest[4], p, r, t))
 
     @staticmethod
     def from_json(d: dict) -> Tick:
@@ -131,31 +120,6 @@ class Trace:
 
     def times(self) -> list[float]:
         return [k.t for k in self.ticks]
-
-
-def _spell4(v) -> str:
-    """``repr(round(v, 4))``, about twice as fast for the floats a trace holds.
-
-    Both ``round`` and ``%.4f`` round the exact binary value to 4 decimals the same way (David
-    Gay's correctly rounded conversion); ``repr`` then spells the nearest float by its shortest
-    round trip, which is those digits without trailing zeros as long as a float's spacing is
-    finer than 1e-4 (magnitudes below about 4.5e11). Anything else (ints, huge values, inf,
-    nan) takes the literal expression.
-    """
-    if type(v) is float and -1e11 < v < 1e11:
-        text = "%.4f" % v
-        text = text.rstrip("0")
-        return text + "0" if text[-1] == "." else text
-    return repr(round(v, 4))
-
-
-def _spell3(v) -> str:
-    """``repr(round(v, 3))``, as :func:`_spell4` (the tick's time)."""
-    if type(v) is float and -1e11 < v < 1e11:
-        text = "%.3f" % v
-        text = text.rstrip("0")
-        return text + "0" if text[-1] == "." else text
-    return repr(round(v, 3))
 
 
 def read_trace(lines: Iterable[str]) -> Trace:
