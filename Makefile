@@ -17,9 +17,13 @@ help:
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
-$(STAMP): pyproject.toml | $(BIN)/python
+# setup.py builds the C kernel (src/hexnet/_kinematics.c) into src/hexnet; compileall writes the bytecode a
+# regular install would have (an editable one otherwise compiles every module on every run where
+# PYTHONDONTWRITEBYTECODE is set).
+$(STAMP): pyproject.toml setup.py src/hexnet/_kinematics.c | $(BIN)/python
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test,bench]'
+	$(BIN)/python -m compileall -q src
 	@touch $(STAMP)
 
 demo: $(STAMP)

@@ -1,7 +1,8 @@
 """Benchmark: real-time factor of the whole `hexnet run --no-plots` process, as JSON.
 
 Usage: python bench/run.py [--minutes 30] [--terrain rough] [--gait wave] [--runs 3].
-Reports the process wall time, the simulated time, their ratio, and the executor versus
+Reports the process wall time, the simulated time, their ratio, whether the C kernel
+(hexnet._kinematics; HEXNET_PURE_PYTHON=1 times the Python definitions) was used, and the executor versus
 world shares the run itself measures (metrics.json, under "timing"). On a machine shared with
 other work the wall time says more about the neighbours than about hexnet, so the process's CPU
 time (user + system, from getrusage) and the ratio it gives are reported beside it, and
@@ -34,6 +35,11 @@ def main() -> int:
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--spec", default="spec/hexapod.yaml")
     args = ap.parse_args()
+    # Timed as installed: the bytecode compiled (an editable checkout's may be stale or, where
+    # PYTHONDONTWRITEBYTECODE is set, never written) and the C kernel's presence reported.
+    subprocess.run([sys.executable, "-m", "compileall", "-q", os.path.join(ROOT, "src")], check=True)
+    native = subprocess.run([sys.executable, "-c", "import hexnet.kinematics as K; print(K._native is not None)"],
+                            cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip() == "True"
     walls, cpus, inner = [], [], []
     with tempfile.TemporaryDirectory() as out:
         for _ in range(args.runs):
@@ -60,6 +66,7 @@ def main() -> int:
     print(json.dumps({
         "benchmark": "run", "spec": args.spec, "terrain": args.terrain, "gait": args.gait,
         "sim_minutes": args.minutes, "runs": args.runs, "ticks": last["ticks"], "distance_m": last["distance_m"],
+        "native_kernel": native,
         "timing": {"process_wall_s_median": round(wall, 3), "real_time_factor": round(sim_s / wall, 1),
                    "process_wall_s_best": round(min(walls), 3), "real_time_factor_best": round(sim_s / min(walls), 1),
                    "process_cpu_s_median": round(cpu, 3), "real_time_factor_cpu": round(sim_s / cpu, 1),

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import time as _time
 from dataclasses import dataclass
 from typing import Protocol, Sequence
@@ -51,6 +52,24 @@ _TOL = 1e-9  # rad or m: how far outside a limit still counts as inside (roundin
 _HALF_PI = math.pi / 2
 _PI, _TWO_PI = math.pi, 2 * math.pi
 _atan2, _hypot, _cos, _sin, _acos = math.atan2, math.hypot, math.cos, math.sin, math.acos
+
+
+def _load_native():
+    """hexnet._kinematics (src/hexnet/_kinematics.c), or None: not built, or HEXNET_PURE_PYTHON=1.
+
+    It repeats :meth:`ArticulatedLeg.ik` and :meth:`KinematicWorld._fit` operation for operation,
+    so it changes how fast a walk runs, never its trace (tests/unit/test_native_kinematics.py).
+    """
+    if os.environ.get("HEXNET_PURE_PYTHON") == "1":
+        return None
+    try:
+        from hexnet import _kinematics
+    except ImportError:
+        return None
+    return _kinematics
+
+
+_native = _load_native()
 
 
 class HeightField(Protocol):
@@ -96,11 +115,13 @@ class ArticulatedLeg:
     is horizontal from the yaw axis; femur and tibia pitch in the vertical plane through it. Joints
     are ``(yaw, hip, knee)``, see :class:`JointLimits` for the signs.
 
-    Plain Python, precomputed per leg: about a microsecond or two per call.
+    Plain Python, precomputed per leg: about a microsecond a call. :attr:`solve`, what the kinematic
+    world calls, is :meth:`ik` or its C twin in ``hexnet._kinematics`` (the same floats, about three
+    times as fast), when that was built.
     """
 
     __slots__ = ("hx", "hy", "side", "coxa", "femur", "tibia", "limits", "_ylo", "_yhi", "_hlo", "_hhi",
-                 "_klo", "_khi", "_ff_tt", "_2ft", "_tol", "_ik")
+                 "_klo", "_khi", "_ff_tt", "_2ft", "_tol", "_ik", "solve")
 
     def __init__(self, hip: tuple[float, float], leg: LegGeometry, limits: JointLimits = JointLimits()):
         self.hx, self.hy = float(hip[0]), float(hip[1])
@@ -121,6 +142,9 @@ class ArticulatedLeg:
         # What ik reads on every call, in one tuple: unpacking it is cheaper than a dozen attribute loads.
         self._ik = (self.side, self.hx, self.hy, self.coxa, self._ff_tt, self._2ft, self._klo, self._khi,
                     self._hlo, self._hhi, self.femur, self.tibia)
+        # What the world calls: ik itself, or its C twin (the same floats, a few times faster).
+        self.solve = (_native.Leg(self._ik, self._tol, self._ylo, self._yhi, _TOL).ik if _native is not None
+                      else self.ik)
 
     def fk(self, joints: Sequence[float]) -> Vec3:
         """The foot position (body frame) for joint angles ``(yaw, hip, knee)``."""
@@ -202,13 +226,14 @@ class FrameLeg:
     hip's: a target's y is ignored (the leg has no lateral joint), so ``reachable`` is about x and z.
     """
 
-    __slots__ = ("hx", "hy", "stroke", "max_shift")
+    __slots__ = ("hx", "hy", "stroke", "max_shift", "solve")
 
     def __init__(self, hip: tuple[float, float], stroke: float, max_shift: float):
         if stroke <= 0 or max_shift < 0:
             raise UsageError(f"a frame leg needs a positive stroke and a non-negative shift: {stroke}, {max_shift}")
         self.hx, self.hy = float(hip[0]), float(hip[1])
         self.stroke, self.max_shift = float(stroke), float(max_shift)
+        self.solve = self.ik  # what the world calls (an articulated leg's may be C)
 
     def fk(self, joints: Sequence[float]) -> Vec3:
         """The foot position (body frame) for ``(extension, shift)``."""
@@ -579,7 +604,7 @@ class KinematicWorld:
         c = self._jcache[leg]
         if c is not None and c[0] == foot:
             return c[1], c[2]
-        joints, ok = self._solvers[leg].ik(foot)
+        joints, ok = self._solvers[leg].solve(foot)
         self._jcache[leg] = (foot, joints, ok)
         return joints, ok
 
@@ -589,7 +614,7 @@ class KinematicWorld:
         if c is not None and c[0] == raw:
             return c[1], c[2], c[3]
         solver = self._solvers[leg]
-        joints, ok = solver.ik(raw)
+        joints, ok = solver.solve(raw)
         clamped = raw if ok and not self._frame_walker else solver.fk(joints)  # a frame leg's y is its hip's
         self._tcache[leg] = (raw, clamped, joints, ok)
         return clamped, joints, ok
@@ -608,7 +633,7 @@ class KinematicWorld:
             if c is not None and c[0] == fb:
                 joints[i], reach[i] = c[1], c[2]
             else:
-                q, ok = solvers[i].ik(fb)
+                q, ok = solvers[i].solve(fb)
                 jcache[i] = (fb, q, ok)
                 joints[i], reach[i] = q, ok
 
@@ -701,7 +726,7 @@ class KinematicWorld:
             if c is not None and c[0] == fb:
                 joints, ok = c[1], c[2]
             else:
-                joints, ok = solvers[i].ik(fb)
+                joints, ok = solvers[i].solve(fb)
                 jcache[i] = (fb, joints, ok)
             if not ok and reach[i]:
                 blocked.append(i)
@@ -858,6 +883,15 @@ class KinematicWorld:
         whether the feet determine roll and pitch (else only z was fitted). With ``gaps`` False
         the gaps are not computed (an empty list): the common case, where nothing rose.
         """
+        if not gaps and _native is not None:
+            z, roll, pitch, determined = _native.fit(support, self._fx, self._fy, self._fz, self._targets, self._x,
+                                                     self._y, self._z, self._roll, self._pitch, self._cr, self._sr,
+                                                     self._cp, self._sp, _FIT_SETTLED)
+            return z, roll, pitch, [], determined
+        return self._fit_py(support, gaps)
+
+    def _fit_py(self, support: list[int], gaps: bool) -> tuple[float, float, float, list[tuple[int, float, float]], bool]:
+        """:meth:`_fit` in Python: the definition (hexnet._kinematics.fit repeats it without the gaps)."""
         targets = self._targets
         fx, fy, fz = self._fx, self._fy, self._fz
         X, Y = self._x, self._y
