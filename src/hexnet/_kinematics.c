@@ -104,10 +104,16 @@ Leg_ik(Leg *self, PyObject *foot)
         return NULL;
     }
     PyObject **items = PySequence_Fast_ITEMS(seq);
-    double fx = PyFloat_AsDouble(items[0]), fy = PyFloat_AsDouble(items[1]), z = PyFloat_AsDouble(items[2]);
+    double c[3];
+    for (int i = 0; i < 3; i++) {
+        c[i] = PyFloat_AsDouble(items[i]);
+        if (c[i] == -1.0 && PyErr_Occurred()) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+    }
     Py_DECREF(seq);
-    if (PyErr_Occurred())
-        return NULL;
+    double fx = c[0], fy = c[1], z = c[2];
     const double s = self->s, coxa = self->coxa, klo = self->klo, khi = self->khi, hlo = self->hlo,
                  hhi = self->hhi, femur = self->femur, tibia = self->tibia;
     const double *tol = self->tol;
@@ -258,13 +264,20 @@ fit(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
         PyObject *tz = PySequence_GetItem(t, 2);
         if (tz == NULL)
             return NULL;
-        fdx[k] = PyFloat_AsDouble(PyList_GET_ITEM(lfx, i)) - X;
-        fdy[k] = PyFloat_AsDouble(PyList_GET_ITEM(lfy, i)) - Y;
-        fz[k] = PyFloat_AsDouble(PyList_GET_ITEM(lfz, i));
-        ftz[k] = PyFloat_AsDouble(tz);
+        double w[4];
+        PyObject *src[4] = {PyList_GET_ITEM(lfx, i), PyList_GET_ITEM(lfy, i), PyList_GET_ITEM(lfz, i), tz};
+        for (int j = 0; j < 4; j++) {
+            w[j] = PyFloat_AsDouble(src[j]);
+            if (w[j] == -1.0 && PyErr_Occurred()) {
+                Py_DECREF(tz);
+                return NULL;
+            }
+        }
         Py_DECREF(tz);
-        if (PyErr_Occurred())
-            return NULL;
+        fdx[k] = w[0] - X;
+        fdy[k] = w[1] - Y;
+        fz[k] = w[2];
+        ftz[k] = w[3];
     }
     int full = n >= 3, have_inv = 0;
     double inv[6];
