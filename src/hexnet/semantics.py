@@ -25,6 +25,7 @@ Nothing else in hexnet defines these rules.
 from __future__ import annotations
 
 import enum
+from itertools import compress
 from dataclasses import dataclass, replace
 from typing import Callable, Iterable, Sequence
 
@@ -455,8 +456,7 @@ class Semantics:
         ``percepts=False`` leaves every percept out (for a caller that would discard them).
         """
         if self.mode is Mode.ASYNC:
-            deliveries = self._deliveries
-            events = [deliveries[e] for e, q in enumerate(state.chans) if q]
+            events = list(compress(self._deliveries, state.chans))  # the links whose FIFO is not empty
         else:
             events = []
         acts = self.activations(state)
@@ -699,6 +699,16 @@ class Semantics:
                 touched.append(k)
         return (mem if new_mem is None else tuple(new_mem)), touched
 
+    def push(self, q: tuple[bool, ...], value: bool) -> tuple[tuple[bool, ...], bool]:
+        """A link's FIFO ``q`` after sending ``value`` on it, and whether it was full.
+
+        A full FIFO cancels its undelivered last message (the opposite of ``value``) instead of growing
+        without bound: the receiver's eventual value is right; it misses one pulse, which is flagged.
+        """
+        if len(q) >= self.capacity:
+            return q[:-1], True
+        return q + (value,), False
+
     def _send(self, state: NetState, acts: tuple[bool, ...]) -> NetState:
         want = self.desired(state, acts)
         if want == state.out:
@@ -706,22 +716,31 @@ class Semantics:
         chans = list(state.chans)
         coalesced = state.coalesced
         for e in range(self.n_edges):
-            if want[e] == state.out[e]:
-                continue
-            q = chans[e]
-            if len(q) >= self.capacity:
-                # Full FIFO: cancel the undelivered opposite message instead of growing without bound.
-                # The receiver's eventual value is right; it misses one pulse, which is flagged.
-                chans[e] = q[:-1]
-                coalesced = True
-            else:
-                chans[e] = q + (want[e],)
+            if want[e] != state.out[e]:
+                chans[e], full = self.push(chans[e], want[e])
+                coalesced = coalesced or full
         return NetState(state.regs, want, tuple(chans), state.phase, state.bump, state.mem, coalesced)
 
-    def _settle_delivery(self, before: NetState, regs: tuple[bool, ...], chans: list, e: int) -> NetState:
-        """``_settle`` of ``before`` with link ``e``'s head delivered (async; ``regs`` and ``chans``, a list,
-        after the delivery): only its receiver's activation can change, and the memories; only the nodes
-        whose activation or memory changed can want new values. One state is built, the result."""
+    def delivery_reads(self, e: int) -> frozenset[int]:
+        """The links whose registers :meth:`delivery_wants` reads for a delivery on link ``e`` (besides the
+        phases, bumps and memories): the inputs of ``e``'s receiver and of every behavior with a memory.
+
+        A delivery changes only its receiver's activation; the memory rules read the activations of their
+        own behaviors (and raise_legs its incoming signals); the senders that may want new values are the
+        receiver and the behaviors whose memory changed, and their conditions read phases, bumps and
+        memories only.
+        """
+        nodes = {self.dst[e], *self.raisers, *self.movers, *self.lowerers}
+        return frozenset(x for k in nodes for x in self.exhibits_in[k] + self.inhibits_in[k])
+
+    def delivery_wants(self, before: NetState, regs: tuple[bool, ...], e: int) -> tuple[tuple, list[tuple[int, bool]]]:
+        """What delivering link ``e``'s head to ``before`` decides (``regs``: the registers after it): the memories
+        after, and the value each sender that may want a change wants on each of its links, as (link, value).
+
+        It reads ``regs`` only at :meth:`delivery_reads` (e) (the activations of ``e``'s receiver and of the
+        behaviors with memories), and ``before``'s phases, bumps and memories: a function of those alone, which
+        the checker may remember. The sends are then made by :meth:`_settle_delivery`.
+        """
         old_regs = before.regs
         hit = self._acts_by_id.get(id(old_regs))  # activations(before), its common case inline
         acts = hit[1] if hit is not None and hit[0] is old_regs else self.activations(before)
@@ -746,17 +765,15 @@ class Semantics:
         mem, senders = self._normal_mem(before.mem, before.phase, regs, acts)
         if changed and d not in senders:
             senders.append(d)
-        out = before.out
+        wants: list[tuple[int, bool]] = []
         if not senders:
-            return _net_state(regs, out, tuple(chans), before.phase, before.bump, mem, before.coalesced)
-        changes: list[tuple[int, bool]] = []
+            return mem, wants
         conditions = self.conditions
         seen = None  # what conditions observe: phases and bumps as before the delivery, the new memories
         for k in senders:
             if not acts[k]:
                 for x in self.out_edges[k]:
-                    if out[x]:
-                        changes.append((x, False))
+                    wants.append((x, False))
                 continue
             v = None
             for x in self.out_edges[k]:
@@ -769,20 +786,25 @@ class Semantics:
                             seen = before if mem is before.mem else _Seen(before.phase, before.bump, mem)
                         v = _View(self, seen, k, acts)  # type: ignore[arg-type]
                     want = bool(cond(v))
-                if want != out[x]:
-                    changes.append((x, want))
+                wants.append((x, want))
+        return mem, wants
+
+    def _settle_delivery(self, before: NetState, regs: tuple[bool, ...], chans: list, e: int) -> NetState:
+        """``_settle`` of ``before`` with link ``e``'s head delivered (async; ``regs`` and ``chans``, a list,
+        after the delivery): :meth:`delivery_wants`, then each changed value sent. One state is built, the
+        result."""
+        mem, wants = self.delivery_wants(before, regs, e)
+        out = before.out
         coalesced = before.coalesced
-        if changes:
-            new_out = list(out)
-            cap = self.capacity
-            for x, want in changes:
+        new_out = None
+        for x, want in wants:
+            if want != out[x]:
+                if new_out is None:
+                    new_out = list(out)
                 new_out[x] = want
-                q = chans[x]
-                if len(q) >= cap:  # a full FIFO: the undelivered opposite message is cancelled, as in _send
-                    chans[x] = q[:-1]
-                    coalesced = True
-                else:
-                    chans[x] = q + (want,)
+                chans[x], full = self.push(chans[x], want)
+                coalesced = coalesced or full
+        if new_out is not None:
             out = tuple(new_out)
         return _net_state(regs, out, tuple(chans), before.phase, before.bump, mem, coalesced)
 

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 from hashlib import blake2b
 from typing import Iterable, Sequence
 
+import numpy
+
 from hexnet.environment import foothold_may_give_way
 from hexnet.graph import NetGraph
 from hexnet.invariants import Invariants, _refs
@@ -127,6 +129,9 @@ class Model:
         self._mem_by_id: dict[int, tuple[tuple, int]] = {}
         self._chan_code, self._chans = _chan_codes(sem.capacity)
         self._chan_byte = self._chan_code.__getitem__ if self._chan_code is not None else None
+        self._delivery: dict[int, tuple] | None = None  # per relevant link, for deliver (built on first use)
+        self._least_heads: dict[bytes, tuple] = {}  # a state's head -> which of its images can be least (orbit)
+        self._supports: dict[bytes, tuple[int, ...]] = {}  # encoded phases -> the supporting legs
         n_rel = len(relevant)
         # where an encoding's parts end: phases and bumps; memories; registers; sent values (FIFOs follow)
         at = 2 * sem.legs + 4
@@ -230,15 +235,26 @@ class Model:
             out.append(ev)
         return out
 
-    def violations(self, net: NetState) -> list:
-        """``Invariants.violations`` of ``net``, remembered: invariants read only activations, phases,
-        bumps and memories, which many states share."""
-        key = (self.sem.activations(net), net.phase, net.bump, self._mem_index(net.mem))
+    def violations(self, net: NetState, raw: bytes | None = None) -> list:
+        """``Invariants.violations`` of ``net`` (encoded ``raw``, if given), remembered: invariants read only
+        activations, phases, bumps and memories, which many states share (and an encoding's head spells)."""
+        if raw is not None:
+            key = (self.sem.activations(net), raw[:self._layout[1]])
+        else:
+            key = (self.sem.activations(net), net.phase, net.bump, self._mem_index(net.mem))
         found = self._verdicts.get(key)
         if found is None:
             if len(self._verdicts) > 100_000:
                 self._verdicts.clear()
             found = self._verdicts[key] = self.inv.violations(net)
+        return found
+
+    def support(self, net: NetState, raw: bytes) -> tuple[int, ...]:
+        """The legs supporting in ``net`` (encoded ``raw``), remembered by the encoded phases."""
+        legs = raw[:self.sem.legs]
+        found = self._supports.get(legs)
+        if found is None:
+            found = self._supports[legs] = tuple(k for k, p in enumerate(net.phase) if p is Phase.SUPPORT)
         return found
 
     def _slip_allowed(self, net: NetState, acts: tuple[bool, ...], leg: int) -> bool:
@@ -301,6 +317,70 @@ class Model:
                          raw[n2:n3] if new.out is net.out else bytes(pick(new.out)),
                          bytes(map(self._chan_byte, pick(new.chans)))))
 
+    def deliver(self, net: NetState, raw: bytes, e: int) -> tuple[bytes, list[int]]:
+        """The encoding of ``net`` (encoded ``raw``) after delivering relevant link ``e``'s head, and the
+        relevant links whose FIFO overflowed: :meth:`successor` and :meth:`encode_after` for a :attr:`plain`
+        model, without building the network.
+
+        What a delivery decides (``Semantics.delivery_wants``: the memories after and what its senders want)
+        is a function of the bytes it reads (the head, the phases, bumps and memories, and the registers of
+        ``Semantics.delivery_reads``); most deliveries of a search meet bytes seen before, so the decision is
+        remembered by them. Its sends are then applied to the encoding's bytes with ``Semantics.push``'s FIFO
+        rule, tabulated over the one-byte FIFO codes.
+        """
+        tables = self._delivery
+        if tables is None:
+            tables = self._delivery = self._delivery_tables()
+        pick, reg_at, chan_at, by_head = tables[e]
+        code = raw[chan_at]
+        head = self._chans[code][0]
+        remembered = by_head[head]
+        key = bytes(pick(raw))
+        decision = remembered.get(key)
+        if decision is None:
+            regs = net.regs
+            if regs[e] != head:
+                regs = regs[:e] + (head,) + regs[e + 1:]
+            mem, wants = self.sem.delivery_wants(net, regs, e)
+            where = self._where
+            decision = remembered[key] = (
+                None if mem is net.mem else self._mem_index(mem).to_bytes(4, "little"),
+                tuple((x, *where[x], want) for x, want in wants if x in where))
+        mem_bytes, sends = decision
+        b = bytearray(raw)
+        b[reg_at] = head
+        b[chan_at] = self._pop_code[code]
+        if mem_bytes is not None:
+            b[self._layout[0]:self._layout[1]] = mem_bytes
+        overflow = []
+        push = self._push_code
+        for x, out_at, q_at, want in sends:
+            if b[out_at] != want:
+                b[out_at] = want
+                b[q_at], full = push[b[q_at]][want]
+                if full:
+                    overflow.append(x)
+        if len(overflow) > 1:
+            overflow.sort()  # as step lists them: in link order
+        return bytes(b), overflow
+
+    def _delivery_tables(self) -> dict[int, tuple]:
+        """Per relevant link: the picker of the bytes a delivery on it reads (see :meth:`deliver`), its register's
+        and FIFO's byte positions, and per head value the decisions remembered. Also the FIFO codes' tables."""
+        sem = self.sem
+        legs2, at, n2, n3 = self._layout
+        position = {e: idx for idx, e in enumerate(self.relevant_edges)}
+        self._where = {e: (n2 + idx, n3 + idx) for e, idx in position.items()}  # sent value's and FIFO's bytes
+        code, chans = self._chan_code, self._chans
+        self._pop_code = [code[q[1:]] if q else 0 for q in chans]
+        self._push_code = [tuple((code[r], full) for r, full in (sem.push(q, False), sem.push(q, True)))
+                           for q in chans]
+        tables = {}
+        for e, idx in position.items():
+            reads = sorted(at + position[x] for x in sem.delivery_reads(e) if x in position and x != e)
+            tables[e] = (_picker(tuple(range(at)) + tuple(reads)), at + idx, n3 + idx, ({}, {}))
+        return tables
+
     def _age(self, state: ModelState, new: NetState, event: Event) -> tuple[tuple[int, ...], ...]:
         bump = 1 if event.kind is EventKind.PERCEPT else 0
         out = []
@@ -360,6 +440,9 @@ class Model:
         its report has the memory back. The table of memories stays: encodings index it."""
         self._mem_by_id.clear()
         self._verdicts.clear()
+        self._delivery = None
+        self._least_heads.clear()
+        self._supports.clear()
         self.sem._acts_cache.clear()
         self.sem._acts_by_id.clear()
 
@@ -429,34 +512,45 @@ class Model:
             from verify.symmetry import apply
 
             return min(raw, *(self.encode(apply(self, a, state)) for a in self.symmetry.group))
-        best = raw
-        at = 2 * self.sem.legs
-        regs_at = at + 4
-        rest_at = regs_at + len(self.relevant_edges)
-        mem_id = raw[at:regs_at]
-        for auto, gather_head, gather_regs, gather_rest, mems in self._gathers:
+        # Images are compared head first (phases, bumps, memories: the most significant bytes), and the head of
+        # an image depends on the state's head alone: which images can be least is remembered per head.
+        at = self._layout[1]
+        head = raw[:at]
+        least = self._least_heads.get(head)
+        if least is None:
+            if len(self._least_heads) > 200_000:
+                self._least_heads.clear()
+            least = self._least_heads[head] = self._least_images(head)
+        own, image_head, take = least
+        if take is None:
+            return raw
+        # The rest of every image with the least head, gathered in one call, side by side.
+        rests = numpy.frombuffer(raw, numpy.uint8).take(take).tobytes()
+        size = len(raw) - at
+        best = raw[at:] if own else rests[:size]
+        for j in range(0 if own else size, len(rests), size):
+            rest = rests[j:j + size]
+            if rest < best:
+                best = rest
+        return image_head + best
+
+    def _least_images(self, head: bytes) -> tuple[bool, bytes, numpy.ndarray | None]:
+        """For a state's head: whether its own is least among its images' heads, the least, and the positions
+        of the bytes after the head of every other image whose head is the least (``None``: there is none)."""
+        mem_id = head[2 * self.sem.legs:]
+        least, rests = head, []
+        for auto, gather_head, rest, mems in self._gathers:  # type: ignore[union-attr]
             image_mem = mems.get(mem_id)
-            if image_mem is None:  # numbered in the table now, whatever the comparison below decides
+            if image_mem is None:
                 image_mem = mems[mem_id] = self._image_mem_id(auto, int.from_bytes(mem_id, "little")).to_bytes(
                     4, "little")
-            # Compared part by part, most significant first (phases, bumps, memories; registers; the rest): an
-            # image found greater early is not gathered further.
-            head = bytes(gather_head(raw)) + image_mem
-            least = best[:regs_at]
-            if head > least:
-                continue
-            regs = bytes(gather_regs(raw))
-            if head == least:
-                least = best[regs_at:rest_at]
-                if regs > least:
-                    continue
-                image = b"".join((head, regs, bytes(gather_rest(raw))))
-                if regs == least and image >= best:
-                    continue
-                best = image
-            else:
-                best = b"".join((head, regs, bytes(gather_rest(raw))))
-        return best
+            image_head = bytes(gather_head(head)) + image_mem
+            if image_head < least:
+                least, rests = image_head, []
+            if image_head == least:
+                rests.append(rest)
+        take = numpy.array([p for r in rests for p in r], dtype=numpy.intp) if rests else None
+        return head == least, least, take
 
     def image_gathers(self) -> list:
         """Per automorphism, the byte permutation of its images (``[]``: images need the state), built once."""
@@ -465,8 +559,9 @@ class Model:
         return self._gathers
 
     def _image_gathers(self):
-        """Per automorphism, the byte permutations that encode a state's image around its memories' (``[]``: not a
-        permutation): (automorphism, phases and bumps, the links, memory number -> image's 4 bytes)."""
+        """Per automorphism, the byte permutation that encodes a state's image around its memories' (``[]``: not a
+        permutation): (automorphism, the gather of phases and bumps, the positions of the links' bytes, memory
+        number -> image's 4 bytes)."""
         if self._aging or self._chan_code is None:
             return []
         legs, n = self.sem.legs, len(self.relevant_edges)
@@ -480,9 +575,8 @@ class Model:
             src = [pre_leg[t] for t in range(legs)] + [legs + pre_leg[t] for t in range(legs)]
             head = 2 * legs + 4
             blocks = [[head + block * n + position[pre_edge[f]] for f in self.relevant_edges] for block in range(3)]
-            # phases and bumps (the memories' image is looked up); registers; sent values and FIFOs
-            out.append((auto, _picker(tuple(src)), _picker(tuple(blocks[0])), _picker(tuple(blocks[1] + blocks[2])),
-                        {}))
+            # phases and bumps (the memories' image is looked up); where the rest's bytes come from
+            out.append((auto, _picker(tuple(src)), tuple(blocks[0] + blocks[1] + blocks[2]), {}))
         return out
 
     def _image_mem_id(self, auto, mem_id: int) -> int:

@@ -17,7 +17,6 @@ from array import array
 from dataclasses import dataclass, field
 
 from hexnet.semantics import Event, EventKind, NetState, Percept
-from hexnet.vocabulary import Phase
 from verify.model import Model, ModelState, digest
 
 __all__ = ["Budget", "Finding", "Exploration", "explore"]
@@ -122,14 +121,17 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
     out.via.append(-1)
     if keep_graph:
         out.edges, out.enabled_classes = [], []
-    # No ages and one byte per FIFO (max_delay 0 or unbounded): successors are stepped and encoded as
-    # networks, sharing the parent's encoded parts (Model.successor, Model.encode_after), and a frontier
-    # state keeps its network and activations, not decoded again. Otherwise a frontier state is its encoding.
+    # No ages and one byte per FIFO (max_delay 0 or unbounded): a delivery's successor is its encoding, made
+    # from the parent's (Model.deliver), and its network is built only if it is new; other successors are
+    # stepped and encoded as networks, sharing the parent's encoded parts (Model.successor, Model.encode_after).
+    # A frontier state keeps its network and activations, not decoded again. Otherwise a frontier state is its
+    # encoding.
     plain = model.plain and (not symmetric or bool(model.image_gathers()))
-    successor, encode_after = model.successor, model.encode_after
+    successor, encode_after, deliver = model.successor, model.encode_after, model.deliver
+    DELIVER = EventKind.DELIVER
     sem = model.sem
     frontier: list[tuple] = [(0, raw0, s0.net, sem.activations(s0.net)) if plain else (0, raw0, None, None)]
-    _observe(model, out, 0, s0.net, 0)
+    _observe(model, out, 0, s0.net, 0, raw0)
     depth = 0
     # Time and memory are looked at every 16 expansions or transitions, not every 256 expansions: a
     # state of a wide network (40 legs: 40 successors, each new) can cost milliseconds and kilobytes.
@@ -170,12 +172,17 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
                     if counter >= check_every:
                         counter = 0
                         _stop_if_over(budget, out, t0, len(seen), len(frontier) - pos + len(nxt))
-                    if plain:  # the network alone, its encoding from the parent's where they share parts
+                    if plain and ev.kind is DELIVER:  # the encoding alone; the network only if it is new
+                        traw, overflow = deliver(net, raw, ev.edge)
+                        tnet = t = None
+                    elif plain:  # the network alone, its encoding from the parent's where they share parts
                         tnet, overflow = successor(net, ev)
+                        traw = encode_after(net, raw, tnet)
                         t = None
                     else:
                         t, overflow = model.step(s, ev)
                         tnet = t.net
+                        traw = model.encode(t)
                     out.transitions += 1
                     if overflow and "bounded-fifo" not in out.findings:
                         e = overflow[0]
@@ -186,7 +193,6 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
                     if response_movers and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
                         _bump_response(model, out, response_movers, i, depth, n, ev,
                                        ModelState(tnet, ()) if plain else t)
-                    traw = encode_after(net, raw, tnet) if plain else model.encode(t)
                     if met is not None:
                         if traw in met or traw in met_before:
                             continue  # met before: its key is stored already
@@ -205,8 +211,10 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
                             seen.add(k)  # type: ignore[union-attr]
                         out.parent.append(i)
                         out.via.append(n)
+                        if tnet is None:
+                            tnet = successor(net, ev)[0]
                         nxt.append((j, traw, tnet, sem.activations(tnet)) if plain else (j, traw, None, None))
-                        _observe(model, out, j, tnet, depth + 1)
+                        _observe(model, out, j, tnet, depth + 1, traw)
                         if cap is not None and j + 1 >= cap:
                             out.complete, out.stopped_by = False, "max-states"
                             out.frontier = len(frontier) - pos + len(nxt)
@@ -271,12 +279,12 @@ def _over_budget(budget: Budget, out: Exploration, t0: float, states: int) -> st
     return None
 
 
-def _observe(model: Model, out: Exploration, i: int, net: NetState, depth: int) -> None:
-    for v in model.violations(net):
+def _observe(model: Model, out: Exploration, i: int, net: NetState, depth: int, raw: bytes) -> None:
+    for v in model.violations(net, raw):
         key = v.name
         if key not in out.findings:
             out.findings[key] = Finding(v.name, v.text, i, depth)
-    support = tuple(k for k, p in enumerate(net.phase) if p is Phase.SUPPORT)
+    support = model.support(net, raw)
     if support not in out.supports:
         out.supports[support] = i
         m = model.inv.margin(support)
