@@ -25,8 +25,8 @@ Nothing else in hexnet defines these rules.
 from __future__ import annotations
 
 import enum
-from itertools import compress
 from dataclasses import dataclass, replace
+from itertools import compress
 from typing import Callable, Iterable, Sequence
 
 from hexnet.errors import SemanticsError, UsageError

@@ -343,9 +343,9 @@ class Model:
                 regs = regs[:e] + (head,) + regs[e + 1:]
             mem, wants = self.sem.delivery_wants(net, regs, e)
             where = self._where
-            decision = remembered[key] = (
-                None if mem is net.mem else self._mem_index(mem).to_bytes(4, "little"),
-                tuple((x, *where[x], want) for x, want in wants if x in where))
+            decision = (None if mem is net.mem else self._mem_index(mem).to_bytes(4, "little"),
+                        tuple((x, *where[x], want) for x, want in wants if x in where))
+            decision = remembered[key] = self._decisions.setdefault(decision, decision)  # many keys, few decisions
         mem_bytes, sends = decision
         b = bytearray(raw)
         b[reg_at] = head
@@ -371,6 +371,7 @@ class Model:
         legs2, at, n2, n3 = self._layout
         position = {e: idx for idx, e in enumerate(self.relevant_edges)}
         self._where = {e: (n2 + idx, n3 + idx) for e, idx in position.items()}  # sent value's and FIFO's bytes
+        self._decisions: dict[tuple, tuple] = {}
         code, chans = self._chan_code, self._chans
         self._pop_code = [code[q[1:]] if q else 0 for q in chans]
         self._push_code = [tuple((code[r], full) for r, full in (sem.push(q, False), sem.push(q, True)))
