@@ -181,16 +181,20 @@ def simulate(graph: NetGraph, world, *, minutes: float, gait: str | None = None,
             bumps += len(ex.bumps_now)
             # Reflex timing (paper, section 2.2): from the bump until the body has stopped and the
             # leg's reference has started to rise (the controller's reaction), and until the foot
-            # itself has risen (which a leg at the top of its reach may not manage at once).
+            # itself has risen (which a leg at the top of its reach may not manage at once). A bump
+            # the swing clears by itself (the network senses the foot free again first) needed no
+            # reflex: it counts as handled when it cleared.
             for leg in ex.bumps_now:
                 pending_bumps.append((ex.time, leg, ex.feet[leg][2], s.legs[leg].foot_world[2], False))
             still = []
+            bumped = ex.state.bump
             for tb, leg, ref0, z0, reacted in pending_bumps:
                 stopped = x - last_x < still_step
-                if not reacted and stopped and ex.feet[leg][2] > ref0 + 1e-4:
+                cleared = not bumped[leg]
+                if not reacted and (stopped and ex.feet[leg][2] > ref0 + 1e-4 or cleared):
                     reactions.append(ex.time - tb)
                     reacted = True
-                if stopped and s.legs[leg].foot_world[2] > z0 + 1e-4 or ex.time - tb >= 10.0:
+                if stopped and s.legs[leg].foot_world[2] > z0 + 1e-4 or cleared or ex.time - tb >= 10.0:
                     rises.append(ex.time - tb)
                     if not reacted:
                         reactions.append(ex.time - tb)  # never reacted within 10 s: counted as such

@@ -647,13 +647,17 @@ class Executor:
             self._was_up = ups
         if self._moving and not was_moving and not any(self.state.mem[k].moved for k in self.sem.movers):  # type: ignore[union-attr]
             self.move_start_x = s.body.position[0]
+        # A planted foot nothing drives (contact_leg inhibited, free_leg not yet exhibited: a message in
+        # flight) is held where it is, and then moved by posture with the others. Held after posture
+        # instead, it would pin the plane the world fits the pose to, and a corner foot could be left
+        # more than the lift threshold below its reference and let go (the tripod tipped so on rocks).
+        for leg in self._idle:
+            L = legs[leg]
+            if L.contact:
+                self.feet[leg][2] = L.foot[2]
         ctx = _Ctx(self, s, self.dt, self.feet, 0.0, [], None)
         for fn, k in self._plan:
             fn(ctx, k)
-        for leg in self._idle:
-            L = legs[leg]
-            if L.contact:  # a planted foot nothing drives stays planted: posture must not lift it
-                self.feet[leg][2] = L.foot[2]
         self.body_speed = ctx.body_speed
         self.world.command(Command(list(map(tuple, self.feet)), ctx.body_speed, ctx.foot_speed, self._bump_forces))
         x0 = s.body.position[0]

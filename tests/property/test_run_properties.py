@@ -15,14 +15,15 @@ from hexnet.terrain import make_terrain
 
 ROOT = Path(__file__).resolve().parents[2]
 GRAPH = hexnet.compile(hexnet.load(ROOT / "spec" / "hexapod.yaml"))
-SAFE = {"wave", "tetrapod", "free"}  # the tripod is for clear ground (see README, "Walking")
+SAFE = {"wave", "tetrapod", "free"}  # the gaits the mutant's search below walks
+GAITS = sorted(SAFE | {"tripod"})
 
 
 @st.composite
 def _gait_plans(draw):
-    """A terrain and the gaits walked on it: the tripod too where the terrain has no rocks."""
-    preset = draw(st.sampled_from(["flat", "rough", "slope", "step"]))
-    gaits = sorted(SAFE | ({"tripod"} if preset != "rough" else set()))
+    """A terrain and the gaits walked on it: every gait on every terrain, the tripod among rocks too."""
+    preset = draw(st.sampled_from(["flat", "rough", "slope", "step", "rough-slope", "rough-step"]))
+    gaits = GAITS
     start = draw(st.sampled_from(gaits))
     switches = draw(st.lists(st.tuples(st.floats(0.1, 1.4), st.sampled_from(gaits)), max_size=3))
     return preset, start, switches
@@ -31,7 +32,7 @@ def _gait_plans(draw):
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(plan=_gait_plans(), seed=st.integers(0, 10_000), max_delay=st.sampled_from([0.0, 0.02, 0.05, 0.15]))
 def test_random_walks_keep_support_and_stability(plan, seed, max_delay):
-    """Whatever the terrain, seed, delays and gait switches (the tripod on clear ground), adjacent legs
+    """Whatever the terrain, seed, delays and gait switches (the tripod among rocks too), adjacent legs
     are never both free and the robot never tips."""
     preset, start, switches = plan
     terrain = make_terrain(preset, seed=seed, size=(5.0, 3.0))
