@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import ast
 import itertools
+import operator
 import re
 from dataclasses import dataclass
 
@@ -206,7 +207,8 @@ def _check_choices(model, auto: Automorphism, choices: dict | None = None) -> st
     image_mask = [0] * (1 << legs)  # the support bitmask of the mirrored situation's phases
     for mask in range(1 << legs):
         image_mask[mask] = sum(1 << t for i, t in enumerate(auto.legs) if mask >> i & 1)
-    images: dict[frozenset, set] = {}  # a choice -> its image under auto
+    images = _Memo(lambda mine: frozenset(_group(model, auto, g) for g in mine))  # a choice -> its image
+    mirrored = operator.itemgetter(*image_mask)  # the choices of the mirrored situations, in mask order
 
     def situations(key: tuple, net: NetState, k: int, m, acts: tuple[bool, ...]) -> list[frozenset]:
         """The choices of raise_legs ``k`` with memory ``m`` (named by ``key``), per support bitmask."""
@@ -229,14 +231,22 @@ def _check_choices(model, auto: Automorphism, choices: dict | None = None) -> st
             mine_all = situations((k, gait, pending, group), base, k, m, acts_t)
             got_all = situations((k_image, m_image.gait, m_image.pending_gait, m_image.group), base_image, k_image,
                                  m_image, acts_t)
-            for mask, mine in enumerate(mine_all):
-                want = images.get(mine)
-                if want is None:
-                    want = images[mine] = {_group(model, auto, g) for g in mine}
-                if want != got_all[image_mask[mask]]:
-                    return (f"raise_legs' next group from {list(group)} in gait {pending or gait} "
-                            "is not mapped onto the choice in the mirrored situation")
+            if tuple(map(images.__getitem__, mine_all)) != mirrored(got_all):
+                return (f"raise_legs' next group from {list(group)} in gait {pending or gait} "
+                        "is not mapped onto the choice in the mirrored situation")
     return ""
+
+
+class _Memo(dict):
+    """A dict that fills a missing entry with its function of the key."""
+
+    def __init__(self, fn):
+        super().__init__()
+        self.fn = fn
+
+    def __missing__(self, key):
+        value = self[key] = self.fn(key)
+        return value
 
 
 class _Situation:
