@@ -59,7 +59,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q -p no:cacheprovider examples/
 	@echo "make test: a bounded fault campaign (README, Property campaigns):"
 	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 100 --seed 0 --faults all --gaits wave,tetrapod,tripod,free \
-	    --clear-gaits tripod --out $(OUT)/fuzz
+	    --out $(OUT)/fuzz
 
 bench: $(STAMP)
 	$(BIN)/python bench/lint.py
@@ -78,7 +78,7 @@ soak: $(STAMP)
 	$(BIN)/hexnet fuzz tests/specs/mutants/late_support.yaml --examples 300 --faults crumble --gaits wave,tetrapod,free --out $(OUT)/fuzz; test $$? -eq 1
 	@echo "make soak: 1000 walks with every fault kind (README, Property campaigns: no violation expected)"
 	$(BIN)/hexnet fuzz spec/hexapod.yaml --examples 1000 --seed 1 --faults all --gaits wave,tetrapod,tripod,free \
-	    --clear-gaits tripod --out $(OUT)/fuzz
+	    --out $(OUT)/fuzz
 
 # Not part of `make test`: hours on one busy core (docs/mutation.md). Results stay in mutants/ (`mutmut results`,
 # `mutmut show NAME`); a second run only tests mutants not yet tested or of functions changed since.

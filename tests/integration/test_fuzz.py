@@ -101,3 +101,17 @@ def test_the_saved_posture_step_reproducer_walks_safely(capsys):
     rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
     assert "tipped-over" not in capsys.readouterr().out
     assert rc == 0
+
+
+def test_tripod_among_rocks_with_a_lost_message_walks_safely(capsys):
+    """The reproducer of a campaign walking every gait everywhere (example 165 of seed 0): the tripod on
+    a rough step at twice Moore's density, 20 % of messages lost and resent.
+
+    A planted leg no behavior drove for a moment (its contact_leg inhibited, its free_leg's exhibit
+    not yet delivered) was held where it stood after posture had moved the other feet; the pose the
+    world fitted to them left a corner foot more than the lift threshold below its reference, it let
+    go, and the body tipped. Such a leg is now held before posture and moves with the rest."""
+    saved = ROOT / "tests" / "specs" / "fuzz" / "hexapod_tripod_idle_leg.json"
+    rc = cli.main(["fuzz", SPEC, "--replay", str(saved)])
+    assert "tipped-over" not in capsys.readouterr().out
+    assert rc == 0
