@@ -176,8 +176,7 @@ def test_crumbling_footholds_are_recovered(hexapod):
 def test_shipped_spec_never_tips_over_on_rough_ground(hexapod, seed):
     """Seeded terrains of the rough preset (five times Moore's density): the shipped wave walk never
     tips over and the monitor records no violation; in the first minute it walks at least 0.5 m
-    (under HEXNET_SOAK, 10 minutes, a walk may stop in front of a rock its front feet cannot lift
-    over: README, sim2d)."""
+    (under HEXNET_SOAK, six walks of 10 minutes: README, sim2d)."""
     minutes = 10.0 if SOAK else 1.0
     terrain = make_terrain("rough", seed=seed, size=(4.0 + 1.5 * minutes, 3.0))
     result = _walk(hexapod, terrain, minutes, seed=seed)
