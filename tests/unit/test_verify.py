@@ -251,8 +251,9 @@ def test_promela_for_pan_i_asserts_every_violation(no_support):
 
 
 def test_a_memory_error_while_stepping_is_a_partial_report():
-    """A MemoryError raised by the 41st step of the search (Model.successor, its step where states carry no
-    ages) ends it with the level being expanded reported as frontier, as a budget would."""
+    """A MemoryError raised by the 41st call of Model.successor (the step where states carry no ages; a
+    delivery the model remembers is made on the encoding without it) ends the search with the level
+    being expanded reported as frontier, as a budget would."""
     import itertools
 
     m = Model(hexnet.compile(hexnet.load("tests/corpus/check/holds-2legs-000/spec.yaml")))
@@ -268,4 +269,4 @@ def test_a_memory_error_while_stepping_is_a_partial_report():
     m.successor = failing  # type: ignore[method-assign]
     ex = explore(m)
     assert (ex.complete, ex.stopped_by) == (False, "memory")
-    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (29, 40, 10, 7)
+    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (41, 67, 16, 2)

@@ -220,7 +220,7 @@ def test_deadlock_and_fifo_findings_are_the_first_ones_exactly():
 def test_a_memory_error_in_the_search_is_an_honest_partial_report(small, monkeypatch):
     m = Model(small)
     calls = itertools.count()
-    step = m.sem.step  # what every transition of the search comes to, whichever way the model takes
+    step = m.sem.step  # every transition the model does not remember comes to it
 
     def failing_step(state, event):
         if next(calls) == 40:
@@ -230,7 +230,7 @@ def test_a_memory_error_in_the_search_is_an_honest_partial_report(small, monkeyp
     monkeypatch.setattr(m.sem, "step", failing_step)
     ex = explore(m)
     assert (ex.complete, ex.stopped_by) == (False, "memory")
-    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (24, 33, 9, 6)  # the 41st network step
+    assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (35, 55, 11, 5)  # the 41st network step
 
 
 def test_explore_leaves_the_garbage_collector_as_it_found_it(small):
