@@ -585,7 +585,7 @@ def cmd_check(args) -> int:
     graph = _load_for_check(args.path)
     if graph is None:
         return EXIT_INPUT
-    from hexnet.errors import UsageError
+    from hexnet.errors import SettleError, UsageError
     from hexnet.processes import ChildDied, start_in_child
     from verify.check import check, property_names
     from verify.report import format_verdict
@@ -604,6 +604,11 @@ def cmd_check(args) -> int:
             verdict = start_in_child(check, graph, options)()
     except (_UsageExit, UsageError) as exc:
         print(f"hexnet check: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except SettleError as exc:
+        print(f"hexnet check: {args.path}: in {args.mode} mode {exc}, so it has no start state to check"
+              + ("; --mode async delivers each message as its own event" if args.mode == "sync" else ""),
+              file=sys.stderr)
         return EXIT_INPUT
     except ChildDied as exc:
         print(f"hexnet check: the search process {exc}; nothing was decided. Give it a budget "

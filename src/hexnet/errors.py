@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from hexnet.diagnostics import Diagnostic
 
-__all__ = ["HexnetError", "SpecError", "UsageError", "SemanticsError"]
+__all__ = ["HexnetError", "SpecError", "UsageError", "SemanticsError", "SettleError"]
 
 
 class HexnetError(Exception):
@@ -30,3 +30,8 @@ class UsageError(HexnetError, ValueError):
 
 class SemanticsError(HexnetError, ValueError):
     """An event was applied to a network state in which it is not enabled."""
+
+
+class SettleError(SemanticsError):
+    """The network's messages never come to rest within one step (synchronous delivery, or the quiescent
+    start): the semantics gives it no successor there. A property of the network, not a bug of hexnet."""

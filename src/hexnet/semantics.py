@@ -29,7 +29,7 @@ from dataclasses import dataclass, replace
 from itertools import compress
 from typing import Callable, Iterable, Sequence
 
-from hexnet.errors import SemanticsError, UsageError
+from hexnet.errors import SemanticsError, SettleError, UsageError
 from hexnet.expr import compile_condition
 from hexnet.graph import OPERATOR, NetGraph
 from hexnet.spec.model import REMEMBER_LAST, LinkKind
@@ -828,4 +828,4 @@ class Semantics:
                 state = replace(state, regs=tuple(regs), chans=((),) * self.n_edges)
             if state == before:
                 return state
-        raise SemanticsError("the network does not settle: its messages oscillate within one step")
+        raise SettleError("the network does not settle: its messages oscillate within one step")

@@ -107,3 +107,15 @@ def test_errors_raised_in_the_search_process_reach_the_user(capsys, monkeypatch)
     monkeypatch.setattr(verify.check, "check", refuse)
     rc, _, err = run(capsys, "check", "spec/hexapod.yaml")
     assert rc == 2 and "hexnet check: no such thing" in err
+
+
+def test_a_network_that_does_not_settle_in_sync_mode_is_exit_2_with_the_reason(capsys):
+    """arbitration_exhibit's messages oscillate within one step under synchronous delivery: it has no start
+    state there. That is said (exit 2, the mode cannot be used on this network), not an internal error;
+    in async mode the same spec is checked and its violation found."""
+    spec = "tests/specs/mutants/arbitration_exhibit.yaml"
+    rc, out, err = run(capsys, "check", spec, "--mode", "sync")
+    assert rc == 2 and out == ""
+    assert f"{spec}: in sync mode the network does not settle" in err and "--mode async" in err
+    rc, out, _ = run(capsys, "check", spec, "--property", "free-contact-exclusive")
+    assert rc == 1 and "free-contact-exclusive" in out
