@@ -198,6 +198,183 @@ static PyTypeObject LegType = {
     .tp_methods = Leg_methods,
 };
 
+/* -- feet: the body-frame feet and their joints (KinematicWorld._update_joints, _move_body's trial) -- */
+
+/* solve(fb) for one leg: the C Leg directly when ``solve`` is its bound ik, else a Python call. */
+static PyObject *
+call_solve(PyObject *solve, PyObject *fb)
+{
+    if (PyCFunction_Check(solve)) {
+        PyObject *self = PyCFunction_GET_SELF(solve);
+        if (self != NULL && Py_IS_TYPE(self, &LegType))
+            return Leg_ik((Leg *)self, fb);
+    }
+    return PyObject_CallOneArg(solve, fb);
+}
+
+/* Leg i's body-frame foot, joints and reach in the pose (r, X, Y, Z), through its cache entry
+   jcache[i] = (fb, joints, ok): new references in *fb, *q, *ok. */
+static int
+solve_foot(Py_ssize_t i, const double r[8], double X, double Y, double Z, PyObject *lfx, PyObject *lfy,
+           PyObject *lfz, PyObject *jcache, PyObject *solves, PyObject **fb, PyObject **q, PyObject **ok)
+{
+    double x = PyFloat_AsDouble(PyList_GET_ITEM(lfx, i));
+    if (x == -1.0 && PyErr_Occurred())
+        return -1;
+    double y = PyFloat_AsDouble(PyList_GET_ITEM(lfy, i));
+    if (y == -1.0 && PyErr_Occurred())
+        return -1;
+    double z = PyFloat_AsDouble(PyList_GET_ITEM(lfz, i));
+    if (z == -1.0 && PyErr_Occurred())
+        return -1;
+    double dx = x - X, dy = y - Y, dz = z - Z;
+    /* r = (r00, r01, r02, r11, r12, r20, r21, r22) */
+    double b0 = r[0] * dx + r[5] * dz;
+    double b1 = r[1] * dx + r[3] * dy + r[6] * dz;
+    double b2 = r[2] * dx + r[4] * dy + r[7] * dz;
+    PyObject *c = PyList_GET_ITEM(jcache, i);
+    if (c != Py_None && PyTuple_Check(c) && PyTuple_GET_SIZE(c) == 3) {
+        PyObject *cf = PyTuple_GET_ITEM(c, 0);
+        if (PyTuple_Check(cf) && PyTuple_GET_SIZE(cf) == 3 && PyFloat_Check(PyTuple_GET_ITEM(cf, 0))
+                && PyFloat_Check(PyTuple_GET_ITEM(cf, 1)) && PyFloat_Check(PyTuple_GET_ITEM(cf, 2))
+                && PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(cf, 0)) == b0 && PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(cf, 1)) == b1
+                && PyFloat_AS_DOUBLE(PyTuple_GET_ITEM(cf, 2)) == b2) {
+            *fb = Py_BuildValue("(ddd)", b0, b1, b2);
+            if (*fb == NULL)
+                return -1;
+            *q = Py_NewRef(PyTuple_GET_ITEM(c, 1));
+            *ok = Py_NewRef(PyTuple_GET_ITEM(c, 2));
+            return 0;
+        }
+    }
+    *fb = Py_BuildValue("(ddd)", b0, b1, b2);
+    if (*fb == NULL)
+        return -1;
+    PyObject *res = call_solve(PyList_GET_ITEM(solves, i), *fb);
+    if (res == NULL || !PyTuple_Check(res) || PyTuple_GET_SIZE(res) != 2) {
+        if (res != NULL) {
+            Py_DECREF(res);
+            PyErr_SetString(PyExc_TypeError, "a leg's solve returns (joints, reachable)");
+        }
+        Py_CLEAR(*fb);
+        return -1;
+    }
+    *q = Py_NewRef(PyTuple_GET_ITEM(res, 0));
+    *ok = Py_NewRef(PyTuple_GET_ITEM(res, 1));
+    Py_DECREF(res);
+    PyObject *entry = PyTuple_Pack(3, *fb, *q, *ok);
+    if (entry == NULL || PyList_SetItem(jcache, i, entry) < 0) { /* PyList_SetItem steals entry */
+        Py_CLEAR(*fb);
+        Py_CLEAR(*q);
+        Py_CLEAR(*ok);
+        return -1;
+    }
+    return 0;
+}
+
+static int
+unpack_pose(PyObject *const *args, double r[8], double *X, double *Y, double *Z)
+{
+    PyObject *rt = args[1];
+    if (!PyTuple_Check(rt) || PyTuple_GET_SIZE(rt) != 8) {
+        PyErr_SetString(PyExc_TypeError, "the rotation is a tuple of 8 numbers");
+        return -1;
+    }
+    for (int k = 0; k < 8; k++) {
+        r[k] = PyFloat_AsDouble(PyTuple_GET_ITEM(rt, k));
+        if (r[k] == -1.0 && PyErr_Occurred())
+            return -1;
+    }
+    *X = PyFloat_AsDouble(args[2]);
+    *Y = PyFloat_AsDouble(args[3]);
+    *Z = PyFloat_AsDouble(args[4]);
+    if (PyErr_Occurred())
+        return -1;
+    for (int k = 5; k < 9; k++)
+        if (!PyList_Check(args[k])) {
+            PyErr_SetString(PyExc_TypeError, "feet, cache and solvers are lists");
+            return -1;
+        }
+    return 0;
+}
+
+static PyObject *
+feet(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    /* feet(legs, r, X, Y, Z, fx, fy, fz, jcache, solves, out): each leg's (fb, joints, ok) in the pose;
+       out None: returned as a list of (leg, fb, joints, ok) (_move_body's trial); out (foot_b, joints,
+       reach): written there (_update_joints). Either way jcache is kept as the Python does. */
+    if (nargs != 11) {
+        PyErr_SetString(PyExc_TypeError, "feet takes 11 arguments");
+        return NULL;
+    }
+    double r[8], X, Y, Z;
+    if (unpack_pose(args, r, &X, &Y, &Z) < 0)
+        return NULL;
+    PyObject *lfx = args[5], *lfy = args[6], *lfz = args[7], *jcache = args[8], *solves = args[9], *out = args[10];
+    PyObject *dst[3] = {NULL, NULL, NULL};
+    if (out != Py_None) {
+        if (!PyTuple_Check(out) || PyTuple_GET_SIZE(out) != 3) {
+            PyErr_SetString(PyExc_TypeError, "out is None or (foot_b, joints, reach)");
+            return NULL;
+        }
+        for (int k = 0; k < 3; k++) {
+            dst[k] = PyTuple_GET_ITEM(out, k);
+            if (!PyList_Check(dst[k])) {
+                PyErr_SetString(PyExc_TypeError, "out holds three lists");
+                return NULL;
+            }
+        }
+    }
+    PyObject *seq = PySequence_Fast(args[0], "legs is a sequence of leg indices");
+    if (seq == NULL)
+        return NULL;
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(seq), size = PyList_GET_SIZE(lfx);
+    PyObject *result = out == Py_None ? PyList_New(n) : NULL;
+    if (out == Py_None && result == NULL) {
+        Py_DECREF(seq);
+        return NULL;
+    }
+    for (Py_ssize_t k = 0; k < n; k++) {
+        PyObject *item = PySequence_Fast_GET_ITEM(seq, k);
+        Py_ssize_t i = PyLong_AsSsize_t(item);
+        if (i == -1 && PyErr_Occurred())
+            goto fail;
+        if (i < 0 || i >= size || i >= PyList_GET_SIZE(lfy) || i >= PyList_GET_SIZE(lfz)
+                || i >= PyList_GET_SIZE(jcache) || i >= PyList_GET_SIZE(solves)
+                || (dst[0] != NULL && (i >= PyList_GET_SIZE(dst[0]) || i >= PyList_GET_SIZE(dst[1])
+                                       || i >= PyList_GET_SIZE(dst[2])))) {
+            PyErr_SetString(PyExc_IndexError, "feet: no such leg");
+            goto fail;
+        }
+        PyObject *fb, *q, *ok;
+        if (solve_foot(i, r, X, Y, Z, lfx, lfy, lfz, jcache, solves, &fb, &q, &ok) < 0)
+            goto fail;
+        if (result != NULL) {
+            PyObject *row = PyTuple_Pack(4, item, fb, q, ok);
+            Py_DECREF(fb);
+            Py_DECREF(q);
+            Py_DECREF(ok);
+            if (row == NULL)
+                goto fail;
+            PyList_SET_ITEM(result, k, row);
+        }
+        else {
+            PyList_SetItem(dst[0], i, fb); /* steal the references */
+            PyList_SetItem(dst[1], i, q);
+            PyList_SetItem(dst[2], i, ok);
+        }
+    }
+    Py_DECREF(seq);
+    if (result != NULL)
+        return result;
+    Py_RETURN_NONE;
+fail:
+    Py_DECREF(seq);
+    Py_XDECREF(result);
+    return NULL;
+}
+
 /* -- fit: KinematicWorld._fit without the gaps ----------------------------------------------- */
 
 static int
@@ -332,6 +509,9 @@ fit(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 }
 
 static PyMethodDef module_methods[] = {
+    {"feet", (PyCFunction)(void (*)(void))feet, METH_FASTCALL,
+     "feet(legs, r, X, Y, Z, fx, fy, fz, jcache, solves, out): KinematicWorld._update_joints (out = (foot_b, "
+     "joints, reach)) or _move_body's trial (out None: a list of (leg, fb, joints, ok))."},
     {"fit", (PyCFunction)(void (*)(void))fit, METH_FASTCALL,
      "fit(support, fx, fy, fz, targets, X, Y, Z, roll, pitch, cr, sr, cp, sp, settled) -> (Z, roll, pitch, "
      "determined): KinematicWorld._fit without the gaps."},

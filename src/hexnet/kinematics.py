@@ -424,6 +424,7 @@ class KinematicWorld:
         self.terrain = terrain
         self.kin = Kinematics(geometry, limits=limits)
         self._solvers = self.kin.legs
+        self._solve = [leg.solve for leg in self._solvers]  # each leg's IK, as hexnet._kinematics.feet calls it
         self._n = n = len(geometry.hips)
         self.dt_inner = dt_inner
         self.bump_force = float(bump_force)
@@ -621,6 +622,14 @@ class KinematicWorld:
 
     def _update_joints(self, legs) -> None:
         """Body-frame feet, joints and reach of ``legs`` in the current pose."""
+        if _native is not None:
+            _native.feet(legs, self._r, self._x, self._y, self._z, self._fx, self._fy, self._fz, self._jcache,
+                         self._solve, (self._foot_b, self._joints, self._reach))
+            return
+        self._update_joints_py(legs)
+
+    def _update_joints_py(self, legs) -> None:
+        """:meth:`_update_joints` in Python: the definition (hexnet._kinematics.feet repeats it)."""
         r00, r01, r02, r11, r12, r20, r21, r22 = self._r
         X, Y, Z = self._x, self._y, self._z
         fx, fy, fz, jcache, solvers = self._fx, self._fy, self._fz, self._jcache, self._solvers
@@ -713,24 +722,10 @@ class KinematicWorld:
                 self._limit[i] = True
             return False
         x0 = self._x
-        self._x = X = x0 + d
-        blocked = []
-        trial = []
-        r00, r01, r02, r11, r12, r20, r21, r22 = self._r
-        Y, Z = self._y, self._z
-        fx, fy, fz, jcache, solvers, reach = self._fx, self._fy, self._fz, self._jcache, self._solvers, self._reach
-        for i in support:
-            dx, dy, dz = fx[i] - X, fy[i] - Y, fz[i] - Z  # _to_body and _ik_cached, inlined
-            fb = (r00 * dx + r20 * dz, r01 * dx + r11 * dy + r21 * dz, r02 * dx + r12 * dy + r22 * dz)
-            c = jcache[i]
-            if c is not None and c[0] == fb:
-                joints, ok = c[1], c[2]
-            else:
-                joints, ok = solvers[i].solve(fb)
-                jcache[i] = (fb, joints, ok)
-            if not ok and reach[i]:
-                blocked.append(i)
-            trial.append((i, fb, joints, ok))
+        self._x = x0 + d
+        trial = self._trial(support)
+        reach = self._reach
+        blocked = [i for i, _fb, _q, ok in trial if not ok and reach[i]]
         if blocked:
             self._x = x0
             for i in blocked:
@@ -744,6 +739,32 @@ class KinematicWorld:
             self._joints[i] = joints
             self._reach[i] = ok
         return True
+
+    def _trial(self, support: list[int]) -> list[tuple[int, Vec3, tuple, bool]]:
+        """``(leg, body-frame foot, joints, reachable)`` of each planted foot in the current pose, not applied
+        (the joint cache is kept)."""
+        if _native is not None:
+            return _native.feet(support, self._r, self._x, self._y, self._z, self._fx, self._fy, self._fz,
+                                self._jcache, self._solve, None)
+        return self._trial_py(support)
+
+    def _trial_py(self, support: list[int]) -> list[tuple[int, Vec3, tuple, bool]]:
+        """:meth:`_trial` in Python: the definition (hexnet._kinematics.feet repeats it)."""
+        trial = []
+        r00, r01, r02, r11, r12, r20, r21, r22 = self._r
+        X, Y, Z = self._x, self._y, self._z
+        fx, fy, fz, jcache, solvers = self._fx, self._fy, self._fz, self._jcache, self._solvers
+        for i in support:
+            dx, dy, dz = fx[i] - X, fy[i] - Y, fz[i] - Z  # _to_body and _ik_cached, inlined
+            fb = (r00 * dx + r20 * dz, r01 * dx + r11 * dy + r21 * dz, r02 * dx + r12 * dy + r22 * dz)
+            c = jcache[i]
+            if c is not None and c[0] == fb:
+                joints, ok = c[1], c[2]
+            else:
+                joints, ok = solvers[i].solve(fb)
+                jcache[i] = (fb, joints, ok)
+            trial.append((i, fb, joints, ok))
+        return trial
 
     def _swing(self, i: int, dt: float) -> bool:
         """Move unplanted foot ``i`` towards its target (step 2); True if it reached the target."""

@@ -139,3 +139,33 @@ def test_the_kernel_is_built_where_a_compiler_is():
     assert K._native is not None, "hexnet._kinematics did not build: reinstall (make) and read the compiler's output"
     leg = K.ArticulatedLeg((0.3, 0.15), LegGeometry(0.06, 0.22, 0.28))
     assert type(leg.solve.__self__).__module__ == "hexnet._kinematics"
+
+
+@native
+@settings(max_examples=200, deadline=None)
+@given(data=st.data())
+def test_c_feet_are_the_python_feet(data):
+    """The planted feet's body-frame positions, joints and reach in a random pose, through the joint cache
+    (hit and missed), as _update_joints and _move_body's trial compute them in Python."""
+    from hexnet.spec.model import Geometry, GeometryKind
+
+    hips = ((0.3, 0.15), (0.0, 0.15), (-0.3, 0.15), (0.3, -0.15), (0.0, -0.15), (-0.3, -0.15))
+    geo = Geometry(GeometryKind.ARTICULATED, 18, 0.6, 0.3, 0.6, 0.24, 0.18, 30.0, (0.0, 0.0), 0.025, hips,
+                   LegGeometry(0.06, 0.22, 0.28))
+    worlds = [KinematicWorld(geo, _Flat()) for _ in range(2)]
+    num = st.floats(-1.0, 1.0)
+    fx, fy, fz = ([data.draw(num) for _ in range(6)] for _ in range(3))
+    x, y, z = data.draw(num), data.draw(num), data.draw(st.floats(0.0, 0.6))
+    roll, pitch = data.draw(st.floats(-0.5, 0.5)), data.draw(st.floats(-0.5, 0.5))
+    legs = data.draw(st.lists(st.integers(0, 5), max_size=8))
+    for w in worlds:
+        w._fx, w._fy, w._fz = list(fx), list(fy), list(fz)
+        w._x, w._y, w._z, w._roll, w._pitch = x, y, z, roll, pitch
+        w._set_rotation()
+    c, p = worlds
+    for _ in range(2):  # the second pass meets the cache the first filled
+        assert bits(c._trial(legs)) == bits(p._trial_py(legs))
+        assert bits(c._jcache) == bits(p._jcache)
+        c._update_joints(legs)
+        p._update_joints_py(legs)
+        assert bits((c._foot_b, c._joints, c._reach, c._jcache)) == bits((p._foot_b, p._joints, p._reach, p._jcache))
