@@ -95,4 +95,4 @@ mutation: $(STAMP)
 	@$(BIN)/mutmut results
 
 clean:
-	rm -rf $(VENV) $(OUT) build src/*.egg-info
+	rm -rf $(VENV) $(OUT) build src/*.egg-info src/hexnet/*.so
