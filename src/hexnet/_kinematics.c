@@ -508,7 +508,148 @@ fit(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
     return Py_BuildValue("(dddO)", Z, roll, pitch, have_inv ? Py_True : Py_False);
 }
 
+/* -- statics: geometry.edges_margin and KinematicWorld._share ----------------------------------- */
+
+static PyObject *
+edges_margin(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    /* edges_margin(px, py, edges) -> geometry.edges_margin((px, py), edges) */
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "edges_margin(px, py, edges)");
+        return NULL;
+    }
+    double px = PyFloat_AsDouble(args[0]);
+    if (px == -1.0 && PyErr_Occurred())
+        return NULL;
+    double py = PyFloat_AsDouble(args[1]);
+    if (py == -1.0 && PyErr_Occurred())
+        return NULL;
+    PyObject *seq = PySequence_Fast(args[2], "edges is a sequence of (ax, ay, dx, dy, length2)");
+    if (seq == NULL)
+        return NULL;
+    int inside = 1;
+    double best = INFINITY;
+    for (Py_ssize_t k = 0; k < PySequence_Fast_GET_SIZE(seq); k++) {
+        PyObject *edge = PySequence_Fast_GET_ITEM(seq, k);
+        if (!PyTuple_Check(edge) || PyTuple_GET_SIZE(edge) != 5) {
+            Py_DECREF(seq);
+            PyErr_SetString(PyExc_TypeError, "an edge is (ax, ay, dx, dy, length2)");
+            return NULL;
+        }
+        double e[5];
+        for (int j = 0; j < 5; j++) {
+            e[j] = PyFloat_AsDouble(PyTuple_GET_ITEM(edge, j));
+            if (e[j] == -1.0 && PyErr_Occurred()) {
+                Py_DECREF(seq);
+                return NULL;
+            }
+        }
+        double ux = px - e[0], uy = py - e[1], dx = e[2], dy = e[3], length2 = e[4];
+        if (dx * uy - dy * ux < 0)
+            inside = 0;
+        double t;
+        if (length2 == 0)
+            t = 0.0;
+        else {
+            double v = (ux * dx + uy * dy) / length2;
+            v = v < 1.0 ? v : 1.0;  /* min(1.0, v) */
+            t = v > 0.0 ? v : 0.0;  /* max(0.0, v) */
+        }
+        double d;
+        if (py_hypot(ux - t * dx, uy - t * dy, &d) < 0) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+        if (d < best)
+            best = d;
+    }
+    Py_DECREF(seq);
+    return PyFloat_FromDouble(inside ? best : -best);
+}
+
+static PyObject *
+share(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    /* share(feet, cx, cy, w) -> KinematicWorld._share(feet) with the CoG (cx, cy) and weight w */
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "share(feet, cx, cy, w)");
+        return NULL;
+    }
+    double cx = PyFloat_AsDouble(args[1]), cy = PyFloat_AsDouble(args[2]), w = PyFloat_AsDouble(args[3]);
+    if (PyErr_Occurred())
+        return NULL;
+    PyObject *seq = PySequence_Fast(args[0], "feet is a sequence of (x, y)");
+    if (seq == NULL)
+        return NULL;
+    Py_ssize_t k = PySequence_Fast_GET_SIZE(seq);
+    if (k < 1 || k > MAX_FEET) {
+        Py_DECREF(seq);
+        PyErr_SetString(PyExc_ValueError, "share: between 1 and 64 feet");
+        return NULL;
+    }
+    double fx[MAX_FEET], fy[MAX_FEET], out[MAX_FEET];
+    for (Py_ssize_t i = 0; i < k; i++) {
+        PyObject *f = PySequence_Fast_GET_ITEM(seq, i);
+        if (!PyTuple_Check(f) || PyTuple_GET_SIZE(f) != 2) {
+            Py_DECREF(seq);
+            PyErr_SetString(PyExc_TypeError, "a foot is (x, y)");
+            return NULL;
+        }
+        fx[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(f, 0));
+        fy[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(f, 1));
+        if (PyErr_Occurred()) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+    }
+    Py_DECREF(seq);
+    int done = 0;
+    if (k >= 3) {
+        double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0, inv[6];
+        for (Py_ssize_t i = 0; i < k; i++) {
+            double dx = fx[i] - cx, dy = fy[i] - cy;
+            sx += dx;
+            sy += dy;
+            sxx += dx * dx;
+            sxy += dx * dy;
+            syy += dy * dy;
+        }
+        if (inverse3((double)k, sx, sy, sxx, sxy, syy, inv)) {
+            double l0 = w * inv[0], l1 = w * inv[1], l2 = w * inv[2], total = 0.0;
+            for (Py_ssize_t i = 0; i < k; i++) {
+                double v = l0 + l1 * (fx[i] - cx) + l2 * (fy[i] - cy);
+                out[i] = v > 0.0 ? v : 0.0;  /* max(0.0, v) */
+                total += out[i];
+            }
+            if (total > 0) {
+                for (Py_ssize_t i = 0; i < k; i++)
+                    out[i] = out[i] * w / total;
+                done = 1;
+            }
+        }
+    }
+    if (!done)
+        for (Py_ssize_t i = 0; i < k; i++)
+            out[i] = w / (double)k;
+    PyObject *list = PyList_New(k);
+    if (list == NULL)
+        return NULL;
+    for (Py_ssize_t i = 0; i < k; i++) {
+        PyObject *v = PyFloat_FromDouble(out[i]);
+        if (v == NULL) {
+            Py_DECREF(list);
+            return NULL;
+        }
+        PyList_SET_ITEM(list, i, v);
+    }
+    return list;
+}
+
 static PyMethodDef module_methods[] = {
+    {"edges_margin", (PyCFunction)(void (*)(void))edges_margin, METH_FASTCALL,
+     "edges_margin(px, py, edges) -> hexnet.geometry.edges_margin((px, py), edges)."},
+    {"share", (PyCFunction)(void (*)(void))share, METH_FASTCALL,
+     "share(feet, cx, cy, w) -> KinematicWorld._share's forces."},
     {"feet", (PyCFunction)(void (*)(void))feet, METH_FASTCALL,
      "feet(legs, r, X, Y, Z, fx, fy, fz, jcache, solves, out): KinematicWorld._update_joints (out = (foot_b, "
      "joints, reach)) or _move_body's trial (out None: a list of (leg, fb, joints, ok))."},

@@ -595,8 +595,12 @@ class KinematicWorld:
                 self._hull_feet, self._hull = feet, convex_hull(feet)
                 self._edges = hull_edges(self._hull)
             edges = self._edges
-            self._margin = (edges_margin(cog, edges) if edges is not None else hull_margin(cog, self._hull) if feet
-                            else -math.inf)
+            if edges is None:
+                self._margin = hull_margin(cog, self._hull) if feet else -math.inf
+            elif _native is not None:
+                self._margin = _native.edges_margin(cog[0], cog[1], edges)
+            else:
+                self._margin = edges_margin(cog, edges)
             self._shares = []
         return self._margin
 
@@ -1037,6 +1041,13 @@ class KinematicWorld:
 
     def _share(self, feet: tuple[tuple[float, float], ...]) -> list[float]:
         """Least-norm vertical forces on ``feet`` balancing the weight and its moments about the CoG."""
+        if _native is not None:
+            cx, cy = self._statics_key[0]  # type: ignore[index]
+            return _native.share(feet, cx, cy, self._weight)
+        return self._share_py(feet)
+
+    def _share_py(self, feet: tuple[tuple[float, float], ...]) -> list[float]:
+        """:meth:`_share` in Python: the definition (hexnet._kinematics.share repeats it)."""
         w = self._weight
         cx, cy = self._statics_key[0]  # type: ignore[index]
         k = len(feet)
@@ -1053,7 +1064,9 @@ class KinematicWorld:
             if inv is not None:  # solve [k sx sy; sx sxx sxy; sy sxy syy] l = (w, 0, 0)
                 l0, l1, l2 = w * inv[0], w * inv[1], w * inv[2]
                 shares = [max(0.0, l0 + l1 * (x - cx) + l2 * (y - cy)) for x, y in feet]
-                total = sum(shares)
+                total = 0.0
+                for f in shares:  # added in order (sum() compensates its rounding from Python 3.12 on)
+                    total += f
                 if total > 0:
                     return [f * w / total for f in shares]
         return [w / k] * k

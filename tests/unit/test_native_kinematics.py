@@ -169,3 +169,20 @@ def test_c_feet_are_the_python_feet(data):
         c._update_joints(legs)
         p._update_joints_py(legs)
         assert bits((c._foot_b, c._joints, c._reach, c._jcache)) == bits((p._foot_b, p._joints, p._reach, p._jcache))
+
+
+@native
+@settings(max_examples=300, deadline=None)
+@given(points=st.lists(st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)), min_size=1, max_size=8),
+       cog=st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5)))
+def test_c_statics_are_the_python_statics(points, cog):
+    """The support polygon's margin (geometry.edges_margin) and the weight shares (_share) on random feet,
+    degenerate polygons (repeated, collinear feet) included."""
+    from hexnet.geometry import convex_hull, edges_margin, hull_edges
+
+    edges = hull_edges(convex_hull(points))
+    if edges is not None:
+        assert bits(K._native.edges_margin(cog[0], cog[1], edges)) == bits(edges_margin(cog, edges))
+    world = KinematicWorld(K._bench_geometry(), _Flat())
+    world._statics_key = (cog, tuple(points))
+    assert bits(world._share(tuple(points))) == bits(world._share_py(tuple(points)))
