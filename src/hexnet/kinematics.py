@@ -573,11 +573,6 @@ class KinematicWorld:
         dx, dy, dz = wx - self._x, wy - self._y, wz - self._z
         return (r00 * dx + r20 * dz, r01 * dx + r11 * dy + r21 * dz, r02 * dx + r12 * dy + r22 * dz)
 
-    def _cog_xy(self) -> tuple[float, float]:
-        r00, r01, _r02, r11, _r12, _r20, _r21, _r22 = self._r
-        cx, cy = self._cog
-        return (self._x + r00 * cx + r01 * cy, self._y + r11 * cy)
-
     def _statics(self) -> float:
         """Margin and weight shares of the planted feet in the current pose (cached on their inputs).
 
@@ -587,7 +582,7 @@ class KinematicWorld:
         feet = tuple([(fx[i], fy[i]) for i in range(self._n) if planted[i]])
         r = self._r
         cx, cy = self._cog
-        cog = (self._x + r[0] * cx + r[1] * cy, self._y + r[3] * cy)  # _cog_xy, inlined
+        cog = (self._x + r[0] * cx + r[1] * cy, self._y + r[3] * cy)  # the CoG in the world (x, y)
         key = (cog, feet)
         if key != self._statics_key:
             self._statics_key = key
@@ -605,14 +600,6 @@ class KinematicWorld:
         return self._margin
 
     # -- IK caches -----------------------------------------------------------------------------
-    def _ik_cached(self, leg: int, foot: Vec3) -> tuple[tuple, bool]:
-        c = self._jcache[leg]
-        if c is not None and c[0] == foot:
-            return c[1], c[2]
-        joints, ok = self._solvers[leg].solve(foot)
-        self._jcache[leg] = (foot, joints, ok)
-        return joints, ok
-
     def _clamped_target(self, leg: int) -> tuple[Vec3, tuple, bool]:
         raw = self._targets[leg]
         c = self._tcache[leg]
@@ -759,7 +746,7 @@ class KinematicWorld:
         X, Y, Z = self._x, self._y, self._z
         fx, fy, fz, jcache, solvers = self._fx, self._fy, self._fz, self._jcache, self._solvers
         for i in support:
-            dx, dy, dz = fx[i] - X, fy[i] - Y, fz[i] - Z  # _to_body and _ik_cached, inlined
+            dx, dy, dz = fx[i] - X, fy[i] - Y, fz[i] - Z  # _to_body, inlined
             fb = (r00 * dx + r20 * dz, r01 * dx + r11 * dy + r21 * dz, r02 * dx + r12 * dy + r22 * dz)
             c = jcache[i]
             if c is not None and c[0] == fb:
