@@ -11,7 +11,8 @@ help:
 	@echo "make demo   - create .venv, install, lint, check, draw and walk spec/hexapod.yaml into $(OUT)/"
 	@echo "make test   - create .venv, install, run the whole test suite"
 	@echo "make bench  - run the benchmarks under bench/ (JSON on stdout)"
-	@echo "make soak   - long campaigns: 5,000 random networks (2 to 8 legs) against the reference explorer, 306 native vs SPIN, max_delay 1"
+	@echo "make soak   - long campaigns: 5,000 random networks (2 to 8 legs) against the reference explorer, 306 native vs SPIN, max_delay 1,"
+	@echo "              the seeded-bug budgets over 20 seeds, 1,000 fault walks"
 	@echo "make mutation - mutation testing of hexnet.semantics, verify.model and verify.search with mutmut, one worker (docs/mutation.md)"
 
 $(BIN)/python:
@@ -70,6 +71,7 @@ bench: $(STAMP)
 soak: $(STAMP)
 	HEXNET_SOAK=1 $(BIN)/python -m pytest -q -p no:cacheprovider tests/property/test_verify_reference.py \
 	    tests/integration/test_check_mutants.py tests/integration/test_spin_agreement.py \
+	    tests/integration/test_fuzz.py tests/property/test_run_properties.py \
 	    --hypothesis-show-statistics
 	@echo "make soak: with max_delay 1 the shipped hexapod breaks adjacency (a slip's support inhibit overtaken by a lift):"
 	$(BIN)/hexnet check spec/hexapod.yaml --max-delay 1 --property adjacent-never-both-free \

@@ -195,8 +195,10 @@ def build_parser() -> argparse.ArgumentParser:
                      help="walk on the Dask cluster at ADDRESS (e.g. tcp://host:8786), or on a new local one of "
                           "--workers processes ('local'); needs pip install 'hexnet[dask]'. Same results.json as "
                           "without it (outside timing); figures come back to DIR. See docs/scale-out.md")
-    rep.add_argument("--spec", default="spec/hexapod.yaml", help="hexapod spec (default spec/hexapod.yaml)")
-    rep.add_argument("--dante", default="spec/dante2.yaml", help="Dante II spec (default spec/dante2.yaml)")
+    rep.add_argument("--spec", default=None, metavar="PATH",
+                     help="hexapod spec (default: the shipped spec/hexapod.yaml, from any directory)")
+    rep.add_argument("--dante", default=None, metavar="PATH",
+                     help="Dante II spec (default: the shipped spec/dante2.yaml, from any directory)")
     rep.set_defaults(func=cmd_reproduce)
 
     terrain = sub.add_parser("terrain", help="generate a terrain (Moore's rock model) and write it",

@@ -211,21 +211,26 @@ def _tripod_where(ticks, layout: tuple[float, float]) -> tuple[float, float]:
 
 
 def reproduce(out: str | os.PathLike, *, seeds: Sequence[int], quick: bool = False, workers: int = 1,
-              spec: str = "spec/hexapod.yaml", dante: str = "spec/dante2.yaml",
+              spec: str | None = None, dante: str | None = None,
               progress: Callable[[float], None] | None = None, command: str = "",
               scheduler: str | None = None) -> dict:
     """Run (a)-(e), write ``results.json``, ``report.md`` and ``report.html`` into ``out``; the results.
 
-    ``scheduler``: walk on the Dask cluster at this address, or on a new local one of ``workers``
+    ``spec`` and ``dante`` default to the shipped specs (:func:`hexnet.shipped.shipped_spec`), found from
+    any working directory. ``scheduler``: walk on the Dask cluster at this address, or on a new local one of ``workers``
     processes for ``"local"`` (:func:`run_on_dask`); ``None`` walks here or in a local process pool.
     """
     if not seeds:
         raise UsageError("reproduce needs at least one seed")
     if workers < 1:
         raise UsageError(f"--workers must be at least 1, not {workers}")
+    from hexnet.shipped import shipped_spec
+
+    spec = str(spec) if spec is not None else str(shipped_spec("hexapod.yaml"))
+    dante = str(dante) if dante is not None else str(shipped_spec("dante2.yaml"))
     for p in (spec, dante):
-        if not Path(p).exists():
-            raise UsageError(f"{p} not found: run from the repository root or pass --spec/--dante")
+        if not Path(p).is_file():
+            raise UsageError(f"{p} not found (--spec and --dante name a hexapod and a Dante II spec)")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     jobs = jobs_for(list(seeds), quick=quick, spec=spec, dante=dante)

@@ -19,11 +19,13 @@ def quick(tmp_path_factory, monkeypatch_module=None):
     import os
 
     cwd = os.getcwd()
-    os.chdir(ROOT)
+    elsewhere = tmp_path_factory.mktemp("cwd")
+    os.chdir(elsewhere)  # not the checkout: the shipped specs are found from anywhere
     try:
         code = main(["reproduce", "--quick", "--out", str(out), "--workers", "2"])
     finally:
         os.chdir(cwd)
+    assert list(elsewhere.iterdir()) == []  # nothing written outside --out
     return code, out, json.loads((out / "results.json").read_text())
 
 
@@ -74,3 +76,22 @@ def test_same_seed_same_results(quick):
     again.pop("wall_s")
     stored = next(r for r in res["runs"] if r["run"] == "c-planned" and r["seed"] == 2)
     assert json.loads(json.dumps(again, sort_keys=True)) == {k: v for k, v in stored.items() if k != "figures"}
+
+
+def test_the_same_run_in_another_process_and_directory_gives_the_same_results(quick, tmp_path):
+    """``hexnet reproduce --quick`` from a fresh process (another working directory, another hash seed, one
+    worker instead of two) writes the same results.json outside ``timing``, and nothing outside --out."""
+    import os
+    import subprocess
+    import sys
+
+    _code, _out, res = quick
+    cwd = tmp_path / "cwd"
+    cwd.mkdir()
+    done = subprocess.run([sys.executable, "-m", "hexnet", "reproduce", "--quick", "--workers", "1",
+                           "--out", str(tmp_path / "out")], cwd=cwd, capture_output=True, text=True, timeout=900,
+                          env={**os.environ, "PYTHONHASHSEED": "4242"})
+    assert done.returncode in (0, 1), done.stderr
+    again = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert list(cwd.iterdir()) == []
+    assert {k: v for k, v in again.items() if k != "timing"} == {k: v for k, v in res.items() if k != "timing"}

@@ -4,14 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hypothesis import HealthCheck, find, given, settings
-from hypothesis import Phase as HPhase
+import os
+
+import pytest
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import hexnet
 from hexnet.kinematics import KinematicWorld
 from hexnet.run import simulate
 from hexnet.terrain import make_terrain
+from hexnet.testing.sampling import seeded_search
+from hexnet.testing.strategies import from_choices
 
 ROOT = Path(__file__).resolve().parents[2]
 GRAPH = hexnet.compile(hexnet.load(ROOT / "spec" / "hexapod.yaml"))
@@ -62,11 +66,15 @@ class _DeepCrumbles(KinematicWorld):
         return super().crumble(leg, self.drop)
 
 
-_CASES = st.fixed_dictionaries({
-    "preset": st.sampled_from(["flat", "rough", "slope", "step"]), "seed": st.integers(0, 10_000),
-    "max_delay": st.sampled_from([0.0, 0.02, 0.05]), "start": st.sampled_from(sorted(SAFE)),
-    "switches": st.lists(st.tuples(st.floats(0.1, 1.4), st.sampled_from(sorted(SAFE))), max_size=3),
-    "rate": st.sampled_from([20.0, 40.0, 60.0]), "drop": st.sampled_from([0.15, 0.2])})
+def _case(c) -> dict:
+    """A deep-crumble walk: terrain, seed, delay bound, start gait, switches, crumble rate and depth."""
+    return {"preset": c.sample(("flat", "rough", "slope", "step")), "seed": c.integer(0, 10_000),
+            "max_delay": c.sample((0.0, 0.02, 0.05)), "start": c.sample(sorted(SAFE)),
+            "switches": [(c.integer(1, 14) / 10, c.sample(sorted(SAFE))) for _ in range(c.integer(0, 3))],
+            "rate": c.sample((20.0, 40.0, 60.0)), "drop": c.sample((0.15, 0.2))}
+
+
+_CASES = from_choices(_case)
 
 
 def _crumbling_walk(graph, case):
@@ -78,8 +86,31 @@ def _crumbling_walk(graph, case):
     return {v["name"] for v in m["violations"]}, m["tipped_over"]
 
 
-_SEARCH = settings(max_examples=60, database=None, derandomize=True, phases=[HPhase.generate], deadline=None,
-                   suppress_health_check=[HealthCheck.too_slow])
+# The searches below draw their cases from a seed (hexnet.testing.sampling), not from hypothesis, whose
+# draws depend on what the process has imported (its constant collection). Measured over the seeds 0 to
+# 19, the case is found by the 11th draw at most for "differs" (seed 19) and the 33rd for "falls"
+# (seed 7); the budgets leave room, and test_search_budgets_hold_for_twenty_seeds (make soak) holds them.
+SEARCH_SEED = 0
+SEARCH_BUDGET = {"differs": 20, "falls": 50}
+
+
+def _differs(case) -> bool:
+    mutant, _ = _crumbling_walk(MUTANT, case)
+    if "adjacent-never-both-free" not in mutant:
+        return False
+    shipped, _ = _crumbling_walk(GRAPH, case)
+    return "adjacent-never-both-free" not in shipped
+
+
+def _falls(case) -> bool:
+    mutant, tipped = _crumbling_walk(MUTANT, case)
+    if not (tipped and "adjacent-never-both-free" in mutant):
+        return False
+    shipped, shipped_tipped = _crumbling_walk(GRAPH, case)
+    return not shipped_tipped and "adjacent-never-both-free" not in shipped
+
+
+_PREDICATES = {"differs": _differs, "falls": _falls}
 
 
 def test_no_support_mutant_breaks_adjacency_where_the_shipped_spec_does_not():
@@ -95,25 +126,16 @@ def test_no_support_mutant_breaks_adjacency_where_the_shipped_spec_does_not():
     may hold the seeking leg's neighbour, and two adjacent legs are off the ground; the shipped
     spec's support inhibits that neighbour's free_leg. Message delays only slow the lift down.
     """
-    def differs(case) -> bool:
-        mutant, _ = _crumbling_walk(MUTANT, case)
-        if "adjacent-never-both-free" not in mutant:
-            return False
-        shipped, _ = _crumbling_walk(GRAPH, case)
-        return "adjacent-never-both-free" not in shipped
-    case = find(_CASES, differs, settings=_SEARCH)
+    case, _tried = seeded_search(_case, _differs, seed=SEARCH_SEED, budget=SEARCH_BUDGET["differs"])
+    assert case is not None, f"no case of seed {SEARCH_SEED} within {SEARCH_BUDGET['differs']}"
     assert "adjacent-never-both-free" not in _crumbling_walk(GRAPH, case)[0]
 
 
 def test_no_support_mutant_tips_over_where_its_geometry_allows():
     """On some generated case the mutant lifts a neighbour of a seeking leg and falls over; the shipped spec walks on."""
-    def falls(case) -> bool:
-        mutant, tipped = _crumbling_walk(MUTANT, case)
-        if not (tipped and "adjacent-never-both-free" in mutant):
-            return False
-        shipped, shipped_tipped = _crumbling_walk(GRAPH, case)
-        return not shipped_tipped and "adjacent-never-both-free" not in shipped
-    find(_CASES, falls, settings=_SEARCH)
+    case, _tried = seeded_search(_case, _falls, seed=SEARCH_SEED, budget=SEARCH_BUDGET["falls"])
+    assert case is not None, f"no case of seed {SEARCH_SEED} within {SEARCH_BUDGET['falls']}"
+    assert _crumbling_walk(MUTANT, case)[1] and not _crumbling_walk(GRAPH, case)[1]
 
 
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -122,3 +144,13 @@ def test_shipped_spec_keeps_adjacency_through_deep_crumbles(case):
     """Under the same deep, guarded crumbles the shipped spec never has two adjacent legs off the ground."""
     names, _tipped = _crumbling_walk(GRAPH, case)
     assert "adjacent-never-both-free" not in names
+
+
+@pytest.mark.skipif(not os.environ.get("HEXNET_SOAK"), reason="20 searches of up to 50 walk pairs: runs in make soak")
+@pytest.mark.parametrize("name", sorted(_PREDICATES))
+def test_search_budgets_hold_for_twenty_seeds(name):
+    """The budget each search above is given finds its case for every seed from 0 to 19, not by one seed's luck."""
+    tried = {seed: seeded_search(_case, _PREDICATES[name], seed=seed, budget=SEARCH_BUDGET[name])
+             for seed in range(20)}
+    missed = [seed for seed, (case, _n) in tried.items() if case is None]
+    assert not missed, f"{name}: no case within {SEARCH_BUDGET[name]} for seeds {missed}"

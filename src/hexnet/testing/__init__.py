@@ -4,6 +4,9 @@
   adjacency), spec mutations, terrains, message delay and loss schedules, fault plans (slip,
   crumbling foothold, sensor dropout, stuck servo, late planner), gait-switch schedules, and
   whole :class:`~hexnet.testing.scenario.Scenario` values.
+* :mod:`hexnet.testing.sampling` -- the walk distributions those strategies wrap, written over
+  three primitive choices, and :class:`~hexnet.testing.sampling.SeededChoices`: ``hexnet fuzz``
+  draws them from its seed, so a campaign is a function of the seed in any process.
 * :mod:`hexnet.testing.scenario` -- the scenario values (saved and read back as JSON).
 * :mod:`hexnet.testing.campaign` -- :func:`run_scenario` walks one; :func:`fuzz` runs a
   campaign and shrinks the first violation (``hexnet fuzz`` on the command line).

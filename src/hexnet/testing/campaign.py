@@ -2,8 +2,8 @@
 
 :func:`run_scenario` walks one :class:`~hexnet.testing.scenario.Scenario` in a world
 (the executor, its monitor of the spec's invariants, and the faults injected around
-it); :func:`fuzz` draws scenarios with hypothesis, stops at the first violation and
-shrinks it to a small reproducer. ``hexnet fuzz`` is the command line of :func:`fuzz`.
+it); :func:`fuzz` draws scenarios from its seed (:mod:`hexnet.testing.sampling`), stops at
+the first violation and shrinks it to a small reproducer. ``hexnet fuzz`` is the command line of :func:`fuzz`.
 
 A **violation** is what the runtime monitor records (an invariant of the spec broken in
 a runtime state, evaluated by :mod:`hexnet.invariants`, the checker's own definition) or
@@ -306,6 +306,7 @@ class FuzzReport:
     failure: Scenario | None = None
     failure_outcome: Outcome | None = None
     first_failure: Scenario | None = None
+    first_failure_index: int | None = None
 
     @property
     def violations(self) -> int:
@@ -318,11 +319,7 @@ class FuzzReport:
                 "faults_survived": sum(self.injected.values()) if self.failure is None else None,
                 "simulated_seconds": round(self.sim_seconds, 1), "violations": self.violations,
                 "violated": self.failure_outcome.names if self.failure_outcome else [],
-                "wall_s": round(self.wall_s, 2)}
-
-
-class _Violated(Exception):
-    pass
+                "failing_example": self.first_failure_index, "timing": {"wall_s": round(self.wall_s, 2)}}
 
 
 def shrink(graph: NetGraph, scenario: Scenario, fails: Callable[[Scenario], bool], *,
@@ -374,33 +371,28 @@ def shrink(graph: NetGraph, scenario: Scenario, fails: Callable[[Scenario], bool
 def fuzz(graph: NetGraph, *, examples: int = 100, seed: int = 0, faults: Sequence[str] = FAULT_KINDS,
          world: str = "kinematic", seconds: tuple[float, float] = (5.0, 30.0), shrink_budget: int = 150,
          progress: Callable[[int, int], None] | None = None, executor_factory: Callable | None = None,
-         strategy=None) -> FuzzReport:
+         sampler: Callable | None = None) -> FuzzReport:
     """Run up to ``examples`` scenarios drawn with ``seed``; stop at the first violation and shrink it.
 
-    ``faults`` lists the fault kinds the scenarios may hold; ``seconds`` bounds each walk;
-    ``strategy`` replaces the default :func:`hexnet.testing.strategies.scenarios` draw.
+    Example ``i`` is ``sampler(example_choices(seed, i))`` (:mod:`hexnet.testing.sampling`): the
+    campaign is a function of its seed in any process and working directory, and writes nothing.
+    ``sampler`` (a function of :class:`~hexnet.testing.sampling.Choices`) defaults to
+    :func:`~hexnet.testing.sampling.draw_scenario` over the ``faults`` kinds and ``seconds``.
     ``progress(done, total)`` is called after each example. ``shrink_budget`` bounds the walks
     :func:`shrink` tries (0: report the failure as found). The shrunk scenario violates at least
     one of the properties the first failure violated.
     """
-    from hypothesis import HealthCheck, Phase as HPhase, Verbosity, given, settings
-    from hypothesis import seed as hseed
-
-    from hexnet.testing.strategies import scenarios
+    from hexnet.testing.sampling import draw_scenario, example_choices
 
     if examples < 1:
         raise UsageError("--examples must be at least 1")
-    if strategy is None:
-        strategy = scenarios(graph, faults=tuple(faults), seconds=seconds)
+    if sampler is None:
+        def sampler(c):
+            return draw_scenario(c, graph, faults=tuple(faults), seconds=seconds)
     report = FuzzReport()
     t0 = time.perf_counter()
-
-    @hseed(seed)
-    @settings(max_examples=examples, database=None, deadline=None, derandomize=False, phases=[HPhase.generate],
-              suppress_health_check=list(HealthCheck), verbosity=Verbosity.quiet, report_multiple_bugs=False,
-              print_blob=False)
-    @given(strategy)
-    def campaign(scenario: Scenario) -> None:
+    for i in range(examples):
+        scenario = sampler(example_choices(seed, i))
         out = run_scenario(graph, scenario, world, executor_factory=executor_factory)
         report.examples += 1
         report.injected.update(out.injected)
@@ -410,12 +402,8 @@ def fuzz(graph: NetGraph, *, examples: int = 100, seed: int = 0, faults: Sequenc
             progress(report.examples, examples)
         if out.violated:
             report.first_failure, report.failure_outcome = scenario, out
-            raise _Violated(", ".join(out.names))
-
-    try:
-        campaign()
-    except _Violated:
-        pass
+            report.first_failure_index = i
+            break
     if report.first_failure is not None:
         wanted = set(report.failure_outcome.names)
 

@@ -34,7 +34,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     fuzz = sub.add_parser(
         "fuzz", help="property campaign: random walks with faults, checked by the runtime monitor",
         description="Walk the network through random scenarios (terrain, message delays and losses, "
-        "faults, gait switches) drawn with hypothesis, checking the spec's invariants in every "
+        "faults, gait switches) drawn from --seed (the same seed walks the same scenarios in any process "
+        "and directory), checking the spec's invariants in every "
         "runtime state (the monitor) and that the robot never tips over. The first violation is "
         "shrunk to a small scenario and saved as a reproducer. Faults: slip (a foot slips 1 cm), "
         "crumble (a foothold gives way 5-20 cm), dropout (a leg's foot sensors repeat their last reading), "
@@ -48,6 +49,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     fuzz.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the campaign (default 0)")
     fuzz.add_argument("--faults", default="all", metavar="LIST",
                       help=f"comma-separated fault kinds: {', '.join(FAULT_KINDS)}; or all (default) or none")
+    fuzz.add_argument("--max-faults", type=int, default=8, metavar="N",
+                      help="faults a walk holds at most (default 8; each walk draws 0 to N)")
     fuzz.add_argument("--world", choices=("kinematic", "sim2d"), default="kinematic",
                       help="world to walk in (default kinematic; sim2d is a slower physics world)")
     fuzz.add_argument("--gaits", metavar="LIST",
@@ -118,10 +121,12 @@ def cmd_fuzz(args) -> int:
             return EXIT_FINDINGS if out.violated else EXIT_OK
         if args.examples < 1:
             raise UsageError("--examples must be at least 1")
+        if args.max_faults < 0:
+            raise UsageError("--max-faults must be at least 0")
         kinds = parse_fault_kinds(args.faults)
-        strategy = _strategy(graph, args, kinds)
+        sampler = _sampler(graph, args, kinds)
         report = fuzz(graph, examples=args.examples, seed=args.seed, faults=kinds, world=args.world,
-                      seconds=args.seconds, shrink_budget=args.shrink_budget, progress=_progress(), strategy=strategy)
+                      seconds=args.seconds, shrink_budget=args.shrink_budget, progress=_progress(), sampler=sampler)
     except UsageError as exc:
         print(f"hexnet fuzz: {exc}", file=sys.stderr)
         return EXIT_INPUT
@@ -174,10 +179,10 @@ def _listed(text: str, known, what: str, choices: str, where: str = "") -> tuple
     return names
 
 
-def _strategy(graph, args, kinds):
-    """The scenario strategy for ``--gaits``, ``--clear-gaits`` and ``--terrains``, checked against the spec."""
+def _sampler(graph, args, kinds):
+    """The scenario distribution (a function of :class:`~hexnet.testing.sampling.Choices`) for ``--gaits``, ``--clear-gaits`` and ``--terrains``, checked against the spec."""
     from hexnet.terrain import PRESETS
-    from hexnet.testing.strategies import scenarios
+    from hexnet.testing.sampling import draw_scenario
 
     known = {g.name for g in graph.gaits} | {"free"}
     declared = f"this spec declares: {', '.join(sorted(known))}"
@@ -190,7 +195,11 @@ def _strategy(graph, args, kinds):
         from hexnet.terrain import make_terrain
 
         make_world("sim2d", graph, make_terrain("flat", size=(2.0, 1.0)))  # a clear error if it is missing
-    return scenarios(graph, faults=kinds, seconds=args.seconds, presets=presets, gaits=gaits, clear_gaits=clear)
+
+    def sampler(c):
+        return draw_scenario(c, graph, faults=kinds, seconds=args.seconds, presets=presets, gaits=gaits,
+                             clear_gaits=clear, max_faults=args.max_faults)
+    return sampler
 
 
 def _verdict(out) -> str:

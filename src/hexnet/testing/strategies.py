@@ -18,9 +18,11 @@ from typing import Any
 
 from hypothesis import strategies as st
 
+from hexnet.testing import sampling
+
 __all__ = ["adjacencies", "ADJACENCY_KINDS", "spec_documents", "small_spec_documents", "SMALL_BOUNDS", "spec_texts",
            "specs", "to_yaml", "mutations", "MUTATIONS", "network_mutations", "NETWORK_MUTATIONS", "terrains",
-           "delay_schedules", "fault_plans", "gait_schedules", "scenarios"]
+           "delay_schedules", "fault_plans", "gait_schedules", "scenarios", "from_choices"]
 
 
 ADJACENCY_KINDS = ("ladder", "random", "complete", "none")
@@ -302,153 +304,96 @@ def network_mutations(draw, doc: dict[str, Any] | None = None) -> tuple[str, dic
 
 
 # -- walks: terrains, message timing, faults, gait switches ----------------------------------------
+# The distributions are defined once, in hexnet.testing.sampling; here hypothesis makes the choices
+# (and shrinks them), where hexnet fuzz makes them from a seeded random.Random.
 
-def _tenths(lo: float, hi: float) -> st.SearchStrategy[float]:
-    """Readable times: multiples of 0.1 s from ``lo`` to ``hi`` (shrinking towards ``lo``)."""
-    return st.integers(int(round(lo * 10)), max(int(round(lo * 10)), int(round(hi * 10)))).map(lambda n: n / 10)
+class _Drawn:
+    """:class:`hexnet.testing.sampling.Choices` made by a hypothesis ``draw``."""
+
+    __slots__ = ("draw",)
+
+    def __init__(self, draw):
+        self.draw = draw
+
+    def integer(self, lo: int, hi: int) -> int:
+        return self.draw(st.integers(lo, hi))
+
+    def boolean(self) -> bool:
+        return self.draw(st.booleans())
+
+    def sample(self, values):
+        return self.draw(st.sampled_from(values))
+
+
+def from_choices(distribution, *args, **kwargs) -> st.SearchStrategy:
+    """A strategy of ``distribution(choices, *args, **kwargs)``: a distribution written over
+    :class:`hexnet.testing.sampling.Choices` (as :func:`hexnet.testing.sampling.draw_scenario` is), with
+    hypothesis making the choices and shrinking them. The same function drawn from
+    :class:`~hexnet.testing.sampling.SeededChoices` gives a campaign that is a function of its seed.
+
+    >>> from hexnet.testing.sampling import draw_terrain
+    >>> flat_or_step = from_choices(draw_terrain, ("flat", "step"))
+    """
+    return st.composite(lambda draw: distribution(_Drawn(draw), *args, **kwargs))()
 
 
 @st.composite
 def terrains(draw, presets: tuple[str, ...] | None = None, size: tuple[float, float] = (4.0, 2.0)):
-    """A :class:`~hexnet.testing.scenario.TerrainSpec`: a preset, a seed and its parameters.
+    """A :class:`~hexnet.testing.scenario.TerrainSpec` (:func:`hexnet.testing.sampling.draw_terrain`).
 
     Rough presets draw Moore's law parameters (``alpha`` in [-3.0, -2.3], ``beta`` about the
     fitted 0.013, ``density`` 1 to 5); slopes a grade of -10 to 10 degrees; steps a height of
     up to 8 cm. Shrinks to flat terrain with seed 0.
     """
-    from hexnet.testing.scenario import TerrainSpec
-
-    presets = presets or ("flat", "rough", "slope", "step", "rough-slope", "rough-step")
-    preset = draw(st.sampled_from(presets))
-    seed = draw(st.integers(0, 10_000))
-    params: dict[str, float] = {}
-    if "rough" in preset and draw(st.booleans()):
-        params["alpha"] = draw(st.sampled_from([-2.66, -2.3, -3.0]))
-        params["beta"] = draw(st.sampled_from([0.013, 0.008, 0.02]))
-        params["density"] = draw(st.sampled_from([5.0, 1.0, 2.0]))
-    if "slope" in preset:
-        params["slope_deg"] = float(draw(st.integers(-10, 10)))
-        params["slope_start"] = 1.5
-    if "step" in preset:
-        params["step_height"] = draw(st.sampled_from([0.04, 0.02, 0.06, 0.08]))
-        params["step_at"] = 1.5
-    return TerrainSpec(preset, seed, tuple(size), tuple(sorted(params.items())))
+    return sampling.draw_terrain(_Drawn(draw), presets, size)
 
 
 @st.composite
 def delay_schedules(draw, seconds: float = 30.0, max_delay: float = 0.05, max_loss: float = 0.2,
                     max_windows: int = 3):
-    """Message timing over a walk: a tuple of :class:`~hexnet.testing.scenario.DelayWindow`, the
-    first starting at 0 s. Each window draws a delay bound up to ``max_delay`` seconds and a loss
-    probability up to ``max_loss`` (a lost transmission is resent a control period later).
+    """Message timing over a walk (:func:`hexnet.testing.sampling.draw_delays`): a tuple of
+    :class:`~hexnet.testing.scenario.DelayWindow`, the first starting at 0 s. Each window draws a
+    delay bound up to ``max_delay`` seconds and a loss probability up to ``max_loss``.
     Shrinks to one window of no delay and no loss.
     """
-    from hexnet.testing.scenario import DelayWindow
-
-    bounds = sorted({0.0, max_delay, max_delay / 2, max_delay / 5})
-    losses = sorted({0.0, max_loss, max_loss / 2})
-
-    def window(start: float) -> DelayWindow:
-        return DelayWindow(start, draw(st.sampled_from(bounds)), draw(st.sampled_from(losses)), 0.05)
-
-    starts = draw(st.lists(_tenths(0.1, seconds), max_size=max_windows - 1, unique=True))
-    return tuple(window(t) for t in [0.0] + sorted(starts))
-
-
-def _planner_calls(graph, gaits=None) -> list[tuple[str, str, list]]:
-    """The set_param calls a planner may make on ``graph``: gaits, lift heights, body speeds in range."""
-    calls = []
-    gaits = sorted(gaits) if gaits is not None else sorted({g.name for g in graph.gaits} | {"free"})
-    for b in graph.spec.behaviors:
-        for p in b.params:
-            if b.kind == "raise_legs" and p.name == "gait":
-                calls.append((b.name, "gait", gaits))
-            elif p.name in ("lift_height", "body_speed") and p.range is not None:
-                lo, hi = p.range
-                d = float(p.default)
-                values = sorted({round(v, 3) for v in (d, d * 0.5, d * 1.5) if lo <= v <= hi and v > 0})
-                if values:
-                    calls.append((b.name, p.name, values))
-    return calls
+    return sampling.draw_delays(_Drawn(draw), seconds, max_delay, max_loss, max_windows)
 
 
 @st.composite
 def fault_plans(draw, graph, seconds: float = 30.0, kinds: tuple[str, ...] | None = None, max_faults: int = 8,
                 gaits: tuple[str, ...] | None = None):
-    """A tuple of :class:`~hexnet.testing.scenario.Fault` for ``graph`` (a compiled network) over a walk.
+    """A tuple of :class:`~hexnet.testing.scenario.Fault` for ``graph`` (a compiled network) over a walk
+    (:func:`hexnet.testing.sampling.draw_faults`).
 
     Slips leave the foot 1 cm up; crumbling footholds 5 to 20 cm (a broken rock); dropouts and
     stuck servos last 0.1 to 2 s; a late planner's ``set_param`` (a gait, a lift height or a body
     speed within its spec range; a gait among ``gaits``, default every gait) lands 0.1 to 3 s late.
-    A *late planner* stands in for the planners of issue 6, which do not exist yet: their seam is
-    ``Executor.set_param``. Shrinks to no faults.
+    Shrinks to no faults.
     """
-    from hexnet.testing.scenario import FAULT_KINDS, Fault
-
-    kinds = tuple(kinds) if kinds is not None else FAULT_KINDS
-    calls = _planner_calls(graph, gaits)
-    if not calls:
-        kinds = tuple(k for k in kinds if k != "late_planner")
-    if not kinds:
-        return ()
-    legs = graph.legs
-    faults = []
-    for _ in range(draw(st.integers(0, max_faults))):
-        kind = draw(st.sampled_from(kinds))
-        t = draw(_tenths(0.5, seconds))
-        if kind == "slip":
-            faults.append(Fault(kind, t, leg=draw(st.integers(0, legs - 1)), depth=0.01))
-        elif kind == "crumble":
-            faults.append(Fault(kind, t, leg=draw(st.integers(0, legs - 1)),
-                                depth=draw(st.sampled_from([0.05, 0.1, 0.15, 0.2]))))
-        elif kind in ("dropout", "stuck"):
-            faults.append(Fault(kind, t, leg=draw(st.integers(0, legs - 1)), duration=draw(_tenths(0.1, 2.0))))
-        else:
-            target, name, values = draw(st.sampled_from(calls))
-            faults.append(Fault(kind, t, duration=draw(_tenths(0.1, 3.0)), target=target, name=name,
-                                value=draw(st.sampled_from(values))))
-    return tuple(sorted(faults, key=lambda f: (f.t, f.kind, f.leg)))
+    return sampling.draw_faults(_Drawn(draw), graph, seconds, kinds, max_faults, gaits)
 
 
 @st.composite
 def gait_schedules(draw, gaits: list[str] | tuple[str, ...], seconds: float = 30.0, max_switches: int = 3):
     """Operator gait switches over a walk: a time-ordered tuple of
     :class:`~hexnet.testing.scenario.GaitSwitch` among ``gaits``. Shrinks to no switch."""
-    from hexnet.testing.scenario import GaitSwitch
-
-    if not gaits:
-        return ()
-    switches = draw(st.lists(st.tuples(_tenths(0.5, seconds), st.sampled_from(sorted(gaits))),
-                             max_size=max_switches, unique_by=lambda s: s[0]))
-    return tuple(GaitSwitch(t, g) for t, g in sorted(switches))
+    return sampling.draw_switches(_Drawn(draw), gaits, seconds, max_switches)
 
 
 @st.composite
 def scenarios(draw, graph, *, faults: tuple[str, ...] | None = None, seconds: tuple[float, float] = (5.0, 30.0),
               presets: tuple[str, ...] | None = None, gaits: tuple[str, ...] | None = None,
-              max_delay: float = 0.05, max_loss: float = 0.2, clear_gaits: tuple[str, ...] = ()):
-    """A whole :class:`~hexnet.testing.scenario.Scenario` for ``graph``: a walk of ``seconds``
-    (a range), a terrain, delay windows, a fault plan of the ``faults`` kinds and gait switches.
+              max_delay: float = 0.05, max_loss: float = 0.2, clear_gaits: tuple[str, ...] = (),
+              max_faults: int = 8):
+    """A whole :class:`~hexnet.testing.scenario.Scenario` for ``graph``
+    (:func:`hexnet.testing.sampling.draw_scenario`, the distribution ``hexnet fuzz`` samples): a walk of
+    ``seconds`` (a range), a terrain, delay windows, a fault plan of the ``faults`` kinds and gait switches.
 
     ``gaits`` (default: every gait of the spec and ``free``) are the starting and switched-to
     gaits; those in ``clear_gaits`` only on terrain without rocks (as the paper uses the tripod,
     and as the gait planner chooses it). Shrinks to a 5 s walk on flat ground with no delay, no
     fault and no switch.
     """
-    from hexnet.testing.scenario import Scenario
-
-    length = draw(_tenths(*seconds))
-    gaits = tuple(gaits) if gaits is not None else tuple(sorted({g.name for g in graph.gaits} | {"free"}))
-    size = (max(4.0, 1.5 + 0.12 * length), 2.0)
-    if clear_gaits:  # the terrain first: it decides which gaits may be drawn
-        terrain = draw(terrains(presets, size=size))
-        if "rough" in terrain.preset:
-            gaits = tuple(g for g in gaits if g not in clear_gaits) or gaits
-        start = draw(st.none() | st.sampled_from(gaits))
-    else:
-        start = draw(st.none() | st.sampled_from(gaits))
-        terrain = draw(terrains(presets, size=size))
-    return Scenario(seconds=length, seed=draw(st.integers(0, 2**16)), gait=start, terrain=terrain,
-                    delays=draw(delay_schedules(length, max_delay, max_loss)),
-                    faults=draw(fault_plans(graph, length, faults, gaits=gaits)),
-                    switches=draw(gait_schedules(gaits, length)))
+    return sampling.draw_scenario(_Drawn(draw), graph, faults=faults, seconds=seconds, presets=presets, gaits=gaits,
+                                  max_delay=max_delay, max_loss=max_loss, clear_gaits=clear_gaits,
+                                  max_faults=max_faults)
