@@ -238,6 +238,9 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--max-delay", default=None, metavar="K",
                        help="world events a message in flight may be overtaken by: a number, or 'unbounded' "
                             "(default: the spec's messages.max_delay)")
+    check.add_argument("--gait", action="append", default=[], metavar="NAME",
+                       help="search only this gait, from its start (repeatable; default: every declared gait and "
+                            "the free gait, each, and switching among them)")
     check.add_argument("--environment", default="bump,slip", metavar="LIST",
                        help="environment events to explore: any of bump, slip (slip and crumble), "
                             "'none', and 'unguarded' to allow slips beside lifted legs (default: bump,slip)")
@@ -566,7 +569,7 @@ def _check_options(args):
         raise _UsageExit("--timeout must be positive")
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
     return Options(Mode(args.mode), tuple(args.property), budget, env, delay,
-                   first_violation=args.first_violation, reduce=not args.no_reduce)
+                   first_violation=args.first_violation, reduce=not args.no_reduce, gaits=tuple(args.gait))
 
 
 def _environment(words: set[str]):
@@ -632,6 +635,8 @@ def cmd_check(args) -> int:
 
             meta = {"spec": os.path.abspath(args.path), "mode": verdict.mode, "max_delay": verdict.max_delay,
                     "environment": args.environment}
+            if cex.prop == "gait-switching":  # found with raise_legs switched among the searched gaits
+                meta["switch_among"] = verdict.extra.get("gaits_searched", [])
             with open(args.trace_out, "w", encoding="utf-8") as fh:
                 fh.write(dumps(cex, meta))
             print(f"hexnet check: counterexample saved to {args.trace_out}", file=sys.stderr)
@@ -671,7 +676,8 @@ def cmd_replay(args) -> int:
     env = _environment(set(str(data.get("environment", "bump,slip")).split(",")))
     try:
         model = Model(graph, Mode(data.get("mode", "async")), environment=env,
-                      max_delay=data.get("max_delay", "spec"))
+                      max_delay=data.get("max_delay", "spec"), gait=data.get("gait"),
+                      gaits=data.get("switch_among", ()))
         cex, violated = replay(model, data)
     except (UsageError, ValueError) as exc:
         print(f"hexnet replay: {args.trace}: {exc}", file=sys.stderr)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import time
 from dataclasses import dataclass, field
@@ -27,12 +28,21 @@ BUILTIN_PROPERTIES = {
     "bounded-fifo": "no send ever finds its link's FIFO full (messages.capacity suffices)",
     "bump-response": "after a bump, move_body is inhibited within messages.response_bound network steps",
     "every-leg-recovers": "every leg is recovered infinitely often (liveness, under the stated fairness)",
-    "gait-cycles": "each declared gait is a reachable cycle of the network, every group in turn",
-    "gait-switching": "switching from any gait to any other at any time keeps every safety property",
+    "gait-cycles": "started in a declared gait, raise_legs lifts its groups in the gait's cyclic order, whatever the "
+                   "environment and the message timing (they may delay a group, never reorder it), and every group "
+                   "comes round",
+    "gait-switching": "switching among the searched gaits at any step where raise_legs may switch keeps every "
+                      "safety property, with the full environment",
 }
 
 FAIRNESS = ("weak fairness: a delivery, percept or step the network or the world keeps enabled is eventually taken",
-            "the environment bumps or slips a foot only finitely often between two steps of the gait")
+            "strong fairness of raise_legs' choice: a leg it may lift infinitely often is lifted infinitely often "
+            "(the runtime's progress rule: the free gait lifts the most limiting leg, and a leg passed over falls "
+            "further behind with every step)",
+            "strong fairness of the world's movements: a lift, touchdown or stroke the robot is asked for "
+            "infinitely often happens",
+            "the environment bumps or slips feet only finitely often: liveness is about what follows the last "
+            "disturbance")
 
 
 @dataclass(frozen=True)
@@ -44,6 +54,7 @@ class Options:
     max_delay: int | None | str = "spec"
     first_violation: bool = False  # stop the search at the first violation found (still a shortest one)
     reduce: bool = True  # slicing, merged slip/crumble, late gait choice and symmetry; False: compare without
+    gaits: tuple[str, ...] = ()  # the gaits searched, each from its start; empty: every declared gait and free
 
 
 @dataclass(frozen=True)
@@ -52,9 +63,12 @@ class PropertyResult:
     holds: bool | None  # None: not decided (budget)
     doc: str
     counterexample: Counterexample | None = None
+    gaits: dict[str, bool | None] = field(default_factory=dict)  # the verdict in each gait's search
+    gait: str | None = None  # the gait whose search found the counterexample
 
     def to_json(self) -> dict:
-        return {"name": self.name, "holds": self.holds, "doc": self.doc,
+        return {"name": self.name, "holds": self.holds, "doc": self.doc, "gaits": dict(self.gaits),
+                "counterexample_gait": self.gait,
                 "counterexample": self.counterexample.to_json() if self.counterexample else None}
 
 
@@ -126,58 +140,207 @@ def check(graph: NetGraph, options: Options = Options()) -> Verdict:
     raise MemoryError("the checker ran out of memory")  # fresh error can still be reported
 
 
+_AFTER_SEARCH = ("every-leg-recovers", "gait-cycles", "gait-switching")
+
+
+def selected_gaits(graph: NetGraph, requested: Sequence[str] = ()) -> tuple[str | None, ...]:
+    """The gaits a check searches, each from its start: ``requested`` (checked against the spec), or every
+    declared gait and the free gait; ``(None,)`` for a network without raise_legs, where no gait applies."""
+    known = [g.name for g in graph.gaits] + [FREE_GAIT]
+    if not any(n.kind == "raise_legs" for n in graph.nodes):
+        if requested:
+            raise UsageError("--gait: this network has no raise_legs behavior, so there is no gait to choose")
+        return (None,)
+    if not requested:
+        return tuple(known)
+    for name in requested:
+        if name not in known:
+            close = difflib.get_close_matches(name, known, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise UsageError(f"unknown gait {name!r}{hint}; this spec has: {', '.join(known)}")
+    return tuple(dict.fromkeys(requested))
+
+
+@dataclass
+class _GaitRun:
+    """One gait's search: its model, what it explored, and the properties it decided."""
+
+    gait: str | None
+    model: Model
+    ex: Exploration
+    results: dict[str, PropertyResult]
+    groups_seen: set = field(default_factory=set)
+
+
 def _check(graph: NetGraph, options: Options) -> Verdict:
     known = property_names(graph)
     wanted = list(options.properties) or list(known)
     unknown = [p for p in wanted if p not in known]
     if unknown:
-        raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
+        close = difflib.get_close_matches(unknown[0], list(known), n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise UsageError(f"unknown property {unknown[0]!r}{hint}; known: {', '.join(sorted(known))}")
+    gaits = selected_gaits(graph, options.gaits)
+    notes: list[str] = []
+    if "gait-switching" in wanted and len(gaits) < 2:
+        if options.properties and "gait-switching" in options.properties:
+            raise UsageError("gait-switching needs at least two gaits to switch among (--gait selects "
+                             f"{', '.join(g for g in gaits if g) or 'none'})")
+        wanted.remove("gait-switching")
+        notes.append("gait-switching not checked: " + ("this network has no raise_legs" if gaits == (None,)
+                                                         else f"only the {gaits[0]} gait is searched"))
+    declared = {g.name for g in graph.gaits}
+    if "gait-cycles" in wanted and not declared & set(g for g in gaits if g):
+        if options.properties and "gait-cycles" in options.properties:
+            raise UsageError("gait-cycles needs a declared gait among the searched ones")
+        wanted.remove("gait-cycles")
+        notes.append("gait-cycles not checked: no declared gait is searched")
     t0 = time.perf_counter()
-    # The gait-switching search is independent of the main one: on a second core it runs alongside.
-    switching = alongside(_gait_switching, graph, options) if "gait-switching" in wanted else None
-    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
-                  reduce=options.reduce)
-    liveness = "every-leg-recovers" in wanted
-    movers = model.sem.movers if "bump-response" in wanted else ()
-    ex = explore(model, options.budget, keep_graph=liveness, response_movers=movers,
-                 stop_on_finding=options.first_violation)
+    # The gait-switching search is independent of the others: on a second core it runs alongside.
+    switching = alongside(_gait_switching, graph, options, gaits) if "gait-switching" in wanted else None
+    runs: list[_GaitRun] = []
+    for gait in gaits:
+        budget = options.budget
+        if budget.timeout is not None:  # --timeout bounds the whole check, not each gait's search
+            budget = dataclasses.replace(budget, timeout=max(budget.timeout - (time.perf_counter() - t0), 1e-3))
+        runs.append(_search_gait(graph, dataclasses.replace(options, budget=budget), gait, wanted, known))
+        if options.first_violation and any(r.holds is False for r in runs[-1].results.values()):
+            break  # --first-violation: the gaits not searched leave the other properties undecided
+    skipped = [g for g in gaits if g not in {r.gait for r in runs}]
+    if skipped:
+        notes.append(f"--first-violation: the {', '.join(map(str, skipped))} gait(s) were not searched")
     results: list[PropertyResult] = []
-    decided_by_search = [p for p in wanted if p not in ("every-leg-recovers", "gait-cycles", "gait-switching")]
-    for name in decided_by_search:
-        f = ex.findings.get(name)
-        if f is not None:
-            cex = build(model, _path(model, ex, f.state, f.event), name, f.text, f.detail)
-            results.append(PropertyResult(name, False, known[name], cex))
-        else:
-            results.append(PropertyResult(name, True if ex.complete else None, known[name]))
-    extra: dict = {}
-    if liveness:
-        results.append(_liveness(model, ex, known["every-leg-recovers"]))
-    if "gait-cycles" in wanted:
-        res, extra["gaits"] = _gait_cycles(graph, options)
-        results.append(dataclasses.replace(res, doc=known["gait-cycles"]))
-    if switching is not None:
-        results.append(dataclasses.replace(switching(), doc=known["gait-switching"]))
+    for name in wanted:
+        if name == "gait-switching":
+            results.append(dataclasses.replace(switching(), doc=known[name]))
+            continue
+        per = [(run.gait, run.results[name]) for run in runs if name in run.results]
+        combined = _combine(name, known[name], per)
+        if skipped and combined.holds:
+            combined = dataclasses.replace(combined, holds=None)
+        results.append(combined)
     verdict = overall(results)
+    model = runs[0].model
     assumptions = list(model.environment.assumptions())
     assumptions.append("messages in flight may be overtaken by " + (
         "any number of world events (unbounded delay)" if model.max_delay is None else
         f"at most {model.max_delay} world events" if model.max_delay else
         "no world event: the network settles between world events, its deliveries in every order"))
-    if liveness:
+    if "every-leg-recovers" in wanted:
         assumptions += list(FAIRNESS)
-    start = model.initial().net
-    flying = sum(len(start.chans[e]) for e in model.relevant_edges)
+    if gaits != (None,):
+        assumptions.append("gaits searched, each from its start: " + ", ".join(gaits) + (
+            "; and switching among them at every step where raise_legs may switch (before it chooses its next "
+            "group), started in the spec's gait" if "gait-switching" in wanted else ""))
+    assumptions += notes
+    flying = max(sum(len(r.model.initial().net.chans[e]) for e in r.model.relevant_edges) for r in runs)
     if flying:
         assumptions.append(f"the network never comes to rest before the robot moves: the search starts with "
                            f"{flying} messages still in flight after 10,000 deliveries")
-    coverage = {"complete": ex.complete, "stopped_by": ex.stopped_by, "frontier": ex.frontier,
+    liveness = "every-leg-recovers" in wanted
+    exs = [r.ex for r in runs]
+    complete = all(ex.complete for ex in exs)
+    first_open = next((r for r in runs if not r.ex.complete), None)
+    per_gait = {str(r.gait): {"states": r.ex.states, "transitions": r.ex.transitions, "depth": r.ex.depth,
+                              "complete": r.ex.complete, "verdict": overall(list(r.results.values())),
+                              "properties": {k: v.holds for k, v in r.results.items()}} for r in runs}
+    coverage = {"complete": complete, "stopped_by": first_open.ex.stopped_by if first_open else None,
+                "frontier": sum(ex.frontier for ex in exs),
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
-                "bytes_per_state": _bytes_per_state(ex), "reduced": options.reduce,
-                "stored_bytes_per_state": round(ex.stored_bytes / ex.states) if ex.states else None,
-                "symmetry": _symmetry_report(model, liveness)}
-    return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
-                   "native", assumptions, stability(model, ex), coverage, time.perf_counter() - t0, extra, ex.seconds)
+                "bytes_per_state": _bytes_per_state(max(exs, key=lambda ex: ex.states)), "reduced": options.reduce,
+                "stored_bytes_per_state": round(sum(ex.stored_bytes for ex in exs) / sum(ex.states for ex in exs))
+                if any(ex.states for ex in exs) else None,
+                "symmetry": _symmetry_report(model, liveness), "gaits": per_gait}
+    extra = {"gaits_searched": [g for g in gaits if g is not None],
+             "assumed": {"max_delay": model.max_delay, "environment": model.environment.name(),
+                         "fairness": "weak" if liveness else None}}
+    stab = min((stability(r.model, r.ex) for r in runs),
+               key=lambda st: math.inf if st["min_margin_m"] is None else st["min_margin_m"])
+    return Verdict(verdict, results, sum(ex.states for ex in exs), sum(ex.transitions for ex in exs),
+                   max(ex.depth for ex in exs), options.mode.value, model.max_delay, "native", assumptions, stab,
+                   coverage, time.perf_counter() - t0, extra, sum(ex.seconds for ex in exs))
+
+
+def _search_gait(graph: NetGraph, options: Options, gait: str | None, wanted: list[str],
+                 known: dict[str, str]) -> _GaitRun:
+    """Search ``graph`` started in ``gait`` (no switch) with the full environment; the properties it decides."""
+    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
+                  gait=gait, reduce=options.reduce)
+    liveness = "every-leg-recovers" in wanted
+    movers = model.sem.movers if "bump-response" in wanted else ()
+    groups = model.sem.gait_groups.get(gait) if gait is not None else None
+    order = "gait-cycles" in wanted and bool(groups)
+    seen: set = set()
+    ex = explore(model, options.budget, keep_graph=liveness, response_movers=movers,
+                 stop_on_finding=options.first_violation,
+                 advance_check=_order_check(model, gait, groups, seen) if order else None)
+    run = _GaitRun(gait, model, ex, {}, seen)
+    # --first-violation stops the search at a finding: what it did not find is then not decided.
+    done = ex.complete and not (options.first_violation and ex.findings)
+    for name in wanted:
+        if name in _AFTER_SEARCH:
+            continue
+        f = ex.findings.get(name)
+        if f is not None:
+            cex = build(model, _path(model, ex, f.state, f.event), name, f.text, f.detail)
+            run.results[name] = PropertyResult(name, False, known[name], cex)
+        else:
+            run.results[name] = PropertyResult(name, True if done else None, known[name])
+    if liveness:
+        run.results["every-leg-recovers"] = _liveness(model, ex, known["every-leg-recovers"]) if done else \
+            PropertyResult("every-leg-recovers", None, known["every-leg-recovers"])
+    if order:
+        run.results["gait-cycles"] = _gait_order(model, ex, gait, groups, seen, known["gait-cycles"], done)
+    return run
+
+
+def _combine(name: str, doc: str, per: list[tuple[str | None, PropertyResult]]) -> PropertyResult:
+    """One property over the gaits' searches: violated in any, else not decided in any, else holds. The
+    counterexample is the shortest found (the first searched gait's among equals)."""
+    holds = overall([r for _g, r in per])
+    gaits = {str(g): r.holds for g, r in per} if per and per[0][0] is not None else {}
+    bad = [(len(r.counterexample.steps), k, g, r) for k, (g, r) in enumerate(per) if r.counterexample is not None]
+    if not bad:
+        return PropertyResult(name, {"holds": True, "violated": False, "inconclusive": None}[holds], doc,
+                              None, gaits)
+    _n, _k, gait, r = min(bad, key=lambda b: b[:2])
+    cex = dataclasses.replace(r.counterexample, gait=gait)
+    return PropertyResult(name, False, doc, cex, gaits, gait)
+
+
+def _order_check(model: Model, gait: str, groups, seen: set):
+    """The advance rule of a declared gait: after each group comes the next in the gait's cyclic order."""
+    sem = model.sem
+
+    def check(net, ev):
+        m = net.mem[sem.index[ev.node]]
+        seen.add(tuple(ev.group))
+        if m.group in groups:
+            expected = groups[(groups.index(m.group) + 1) % len(groups)]
+            if tuple(ev.group) != tuple(expected):
+                return (f"in the {gait} gait group {list(expected)} follows {list(m.group)}",
+                        f"{ev.node} lifted {list(ev.group)} instead")
+        elif m.pending_gait is None:
+            return (f"in the {gait} gait raise_legs lifts only the gait's groups",
+                    f"{ev.node} lifted {list(ev.group)} after {list(m.group)}, which is not a group of the gait")
+        return None
+    return check
+
+
+def _gait_order(model: Model, ex: Exploration, gait: str, groups, seen: set, doc: str,
+                done: bool) -> PropertyResult:
+    f = ex.findings.get("gait-cycles")
+    if f is not None:
+        cex = build(model, _path(model, ex, f.state, f.event), "gait-cycles", f.text, f.detail)
+        return PropertyResult("gait-cycles", False, doc, cex)
+    if not done:
+        return PropertyResult("gait-cycles", None, doc)
+    # The first group is lifted from the start, without an advance; the cycle closes with an advance to it.
+    missing = [list(g) for g in groups if tuple(g) not in seen]
+    if missing:
+        detail = f"no reachable state of the {gait} gait advances to {missing[0]}: the cycle never closes"
+        return PropertyResult("gait-cycles", False, doc, Counterexample("gait-cycles", detail, ()), {}, None)
+    return PropertyResult("gait-cycles", True, doc)
 
 
 def overall(results: Sequence[PropertyResult]) -> str:
@@ -242,41 +405,10 @@ def _index_of(model: Model, ex: Exploration, state) -> int:
     return ex.index_of(model.key(state))  # type: ignore[attr-defined]
 
 
-def _gait_cycles(graph: NetGraph, options: Options) -> tuple[PropertyResult, dict]:
-    """Start in each declared gait: every group must be advanced to, in the gait's order, forever."""
-    report = {}
-    for gait in graph.gaits:
-        model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
-                      max_delay=options.max_delay, gait=gait.name, reduce=options.reduce)
-        s = model.initial()
-        order: list[tuple[int, ...]] = [s.net.mem[model.sem.raisers[0]].group] if model.sem.raisers else []
-        # Follow one run, choosing the first possible event each time: a gait is a cycle if the
-        # groups come round in order, each time.
-        seen_cycle = False
-        for _ in range(20_000):
-            events = model.events(s)
-            if not events:
-                break
-            adv = [e for e in events if e.kind is EventKind.ADVANCE]
-            ev = adv[0] if adv else events[0]
-            s, _ = model.step(s, ev)
-            if ev.kind is EventKind.ADVANCE:
-                order.append(ev.group)
-                if len(order) > 2 * len(gait.groups):
-                    seen_cycle = True
-                    break
-        expected = [gait.groups[k % len(gait.groups)] for k in range(len(order))]
-        ok = seen_cycle and order == expected
-        report[gait.name] = {"cycle": ok, "groups": [list(g) for g in order[:len(gait.groups) + 1]]}
-        if not ok:
-            return PropertyResult("gait-cycles", False, ""), report
-    return PropertyResult("gait-cycles", True, ""), report
-
-
-def _gait_switching(graph: NetGraph, options: Options) -> PropertyResult:
-    names = [g.name for g in graph.gaits] + [FREE_GAIT]
-    model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
-                  max_delay=options.max_delay, gaits=names, reduce=options.reduce)
+def _gait_switching(graph: NetGraph, options: Options, gaits: Sequence[str]) -> PropertyResult:
+    """Every safety property with raise_legs switched among ``gaits`` at any step, in the full environment."""
+    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
+                  gaits=list(gaits), reduce=options.reduce)
     ex = explore(model, options.budget, stop_on_finding=True)
     bad = [f for f in ex.findings.values() if f.prop != "bump-response"]
     if bad:

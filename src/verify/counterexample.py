@@ -46,9 +46,11 @@ class Counterexample:
     detail: str = ""
     loop_start: int | None = None
     locations: tuple[str, ...] = field(default=())
+    gait: str | None = None  # the gait the search started in (None: the spec's, or no gait applies)
 
     def format(self) -> str:
-        lines = [f"counterexample for {self.prop}: {self.text}" + (f" ({self.detail})" if self.detail else "")]
+        lines = [f"counterexample for {self.prop}: {self.text}" + (f" ({self.detail})" if self.detail else "")
+                 + (f"; started in the {self.gait} gait" if self.gait else "")]
         if not self.steps:
             lines.append("  the initial state already violates it")
         for st in self.steps:
@@ -66,7 +68,7 @@ class Counterexample:
     def to_json(self) -> dict:
         return {
             "property": self.prop, "text": self.text, "detail": self.detail, "loop_start": self.loop_start,
-            "locations": list(self.locations),
+            "locations": list(self.locations), "gait": self.gait,
             "events": [{"n": st.number, **event_to_json(st.event), "text": st.text, "at": st.at,
                         "sent": [{"link": link, "at": loc} for link, loc in st.sent],
                         "phases": list(st.phases), "active": list(st.active)} for st in self.steps],

@@ -8,9 +8,19 @@ in forever:
 * weak fairness: every event class enabled in all of the component's states is
   taken inside it (an advance that would recover ``i`` and stays enabled makes
   the component unfair);
-* the environment (bump, slip) is not bound by fairness, but bumps and slips
-  only finitely often between two steps: a component with no step of the gait
-  (no advance at all) may not use them.
+* strong fairness of raise_legs' choice: a leg it may lift infinitely often is
+  lifted infinitely often. This is the runtime's progress rule in the model: the
+  free gait lifts the most limiting leg, and a leg passed over falls further behind
+  its hip with every step the body takes, until it is the most limiting. So a fair
+  run that never recovers ``i`` must leave, for good, every state in which an
+  advance lifting ``i`` is possible;
+* strong fairness of the world's movements: a lift, touchdown or stroke the
+  robot is asked for infinitely often happens (with ``max_delay`` 0 a percept
+  waits while messages fly, so it is enabled only now and then);
+* the environment (bump, slip) acts only finitely often: liveness is about what
+  follows the last disturbance, so a fair cycle takes no bump or slip (the path to
+  it may). An environment that slipped a foot just before every step could starve
+  that leg whatever the network did.
 """
 
 from __future__ import annotations
@@ -22,6 +32,7 @@ from verify.search import Exploration
 __all__ = ["fair_lasso"]
 
 _ENVIRONMENT = {"bump", "slip", "crumble"}
+_PROGRESS = {"lift", "clear", "descend", "touchdown", "unbump", "stroke_done"}
 
 
 def _is_env(cls: tuple) -> bool:
@@ -32,13 +43,21 @@ def _recovers(cls: tuple, leg: int) -> bool:
     return cls[0] == "advance" and leg in cls[5]
 
 
+def _strong(cls: tuple) -> bool:
+    """Classes under strong fairness: raise_legs' choices, and the world carrying out a movement (a lift, a
+    touchdown, a stroke): a movement the robot is asked for infinitely often happens. With ``max_delay`` 0
+    a percept waits while messages are in flight, so it is only intermittently enabled, and weak fairness
+    alone would let a network that keeps talking hold a lowering foot in the air forever."""
+    return cls[0] == "advance" or (cls[0] == "percept" and cls[2] in _PROGRESS)
+
+
 def fair_lasso(ex: Exploration, leg: int) -> tuple[int, list[int]] | None:
     """A fair cycle that never recovers ``leg``: (a state on it, the states of one loop back to it)."""
     assert ex.edges is not None and ex.enabled_classes is not None
     for u, classes in enumerate(ex.enabled_classes):
         if all(_is_env(c) for c in classes):
             return u, []  # stuck: only the environment can move, the leg is never recovered again
-    for with_env in (False, True):
+    for with_env in (False,):  # the environment acts finitely often: a fair cycle has no bump or slip
         g = nx.DiGraph()
         labels: dict[tuple[int, int], set] = {}
         for u, v, cls in ex.edges:
@@ -46,7 +65,11 @@ def fair_lasso(ex: Exploration, leg: int) -> tuple[int, list[int]] | None:
                 continue
             g.add_edge(u, v)
             labels.setdefault((u, v), set()).add(cls)
-        for comp in nx.strongly_connected_components(g):
+        # Emerson-Lei refinement for strong fairness: a component in which a strongly fair class is enabled
+        # somewhere but never taken cannot be stayed in while visiting those states; drop them and look again.
+        work = [set(c) for c in nx.strongly_connected_components(g)]
+        while work:
+            comp = work.pop()
             if len(comp) == 1:
                 (u,) = comp
                 if not g.has_edge(u, u):
@@ -56,6 +79,10 @@ def fair_lasso(ex: Exploration, leg: int) -> tuple[int, list[int]] | None:
                 for v in g.successors(u):
                     if v in comp:
                         taken |= labels[(u, v)]
+            unfair = {u for u in comp if any(_strong(c) and c not in taken for c in ex.enabled_classes[u])}
+            if unfair:
+                work.extend(set(c) for c in nx.strongly_connected_components(g.subgraph(comp - unfair)))
+                continue
             if with_env and not any(c[0] == "advance" for c in taken):
                 continue  # bumps or slips forever with no step between: excluded by assumption
             always = frozenset.intersection(*(ex.enabled_classes[u] for u in comp))

@@ -56,6 +56,13 @@ class Environment:
     of them selected for lifting or exhibited free. Without it, a slip beside a leg already on its way up breaks
     adjacency whatever the network does."""
 
+    def name(self) -> str:
+        """A short name of this environment, as ``--environment`` spells it."""
+        words = [w for w, on in (("bump", self.bumps), ("slip", self.slips)) if on]
+        if self.slips and not self.guarded_slips:
+            words.append("unguarded")
+        return ",".join(words) or "none"
+
     def assumptions(self) -> list[str]:
         out = []
         if self.bumps:

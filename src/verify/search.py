@@ -15,6 +15,7 @@ import time
 import tracemalloc
 from array import array
 from dataclasses import dataclass, field
+from typing import Callable
 
 from hexnet.semantics import Event, EventKind, NetState, Percept
 from verify.model import Model, ModelState, digest
@@ -83,21 +84,26 @@ def event_class(ev: Event) -> tuple:
 
 
 def explore(model: Model, budget: Budget = Budget(), *, keep_graph: bool = False,
-            response_movers: tuple[int, ...] = (), stop_on_finding: bool = False) -> Exploration:
-    """Explore every reachable state, checking safety, deadlock and FIFO bounds on the way."""
+            response_movers: tuple[int, ...] = (), stop_on_finding: bool = False,
+            advance_check: Callable[[NetState, Event], tuple[str, str] | None] | None = None) -> Exploration:
+    """Explore every reachable state, checking safety, deadlock and FIFO bounds on the way.
+
+    ``advance_check(net, event)``, if given, judges every raise_legs advance: a ``(text, detail)``
+    is recorded as a finding of ``gait-cycles`` (the transition violating it, shortest first).
+    """
     # The cyclic garbage collector is paused while searching: states, encodings and the frontier make
     # no cycles, but a full collection over them stalls the search for tens of ms, past a --timeout.
     collecting = gc.isenabled()
     gc.disable()
     try:
-        return _explore(model, budget, keep_graph, response_movers, stop_on_finding)
+        return _explore(model, budget, keep_graph, response_movers, stop_on_finding, advance_check)
     finally:
         if collecting:
             gc.enable()
 
 
 def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tuple[int, ...],
-             stop_on_finding: bool) -> Exploration:
+             stop_on_finding: bool, advance_check=None) -> Exploration:
     out = Exploration()
     inv = model.inv
     t0 = time.perf_counter()
@@ -128,7 +134,7 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
     # encoding.
     plain = model.plain and (not symmetric or bool(model.image_gathers()))
     successor, encode_after, deliver = model.successor, model.encode_after, model.deliver
-    DELIVER = EventKind.DELIVER
+    DELIVER, ADVANCE = EventKind.DELIVER, EventKind.ADVANCE
     sem = model.sem
     frontier: list[tuple] = [(0, raw0, s0.net, sem.activations(s0.net)) if plain else (0, raw0, None, None)]
     _observe(model, out, 0, s0.net, 0, raw0)
@@ -190,6 +196,10 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
                         out.findings["bounded-fifo"] = Finding(
                             "bounded-fifo", f"{link.src} -> {link.dst} never holds more than "
                             f"{model.sem.capacity} messages", i, depth, "a send found the link's FIFO full", n)
+                    if advance_check is not None and ev.kind is ADVANCE and "gait-cycles" not in out.findings:
+                        wrong = advance_check(net, ev)
+                        if wrong is not None:
+                            out.findings["gait-cycles"] = Finding("gait-cycles", wrong[0], i, depth, wrong[1], n)
                     if response_movers and ev.kind is EventKind.PERCEPT and ev.percept is Percept.BUMP:
                         _bump_response(model, out, response_movers, i, depth, n, ev,
                                        ModelState(tnet, ()) if plain else t)

@@ -84,7 +84,11 @@ def test_shipped_hexapod_holds_every_safety_property(hexapod):
     assert v.verdict == "holds", [(p.name, p.holds) for p in v.properties]
     assert v.exit_code == 0 and v.states > 1000 and v.coverage["complete"]
     assert v.stability["min_margin_m"] >= hexapod.robot.geometry.min_margin
-    assert v.extra["gaits"]["tripod"]["cycle"] and v.extra["gaits"]["wave"]["groups"][0] == [2]
+    # every declared gait and the free gait, each searched with the full environment
+    assert set(v.coverage["gaits"]) == {"wave", "tetrapod", "tripod", "free"}
+    assert all(g["verdict"] == "holds" and g["complete"] for g in v.coverage["gaits"].values())
+    cycles = next(p for p in v.properties if p.name == "gait-cycles")
+    assert cycles.gaits == {"wave": True, "tetrapod": True, "tripod": True}
 
 
 def test_sync_mode_is_smaller_and_holds(hexapod):
