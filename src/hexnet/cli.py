@@ -521,22 +521,33 @@ def cmd_terrain(args) -> int:
     return EXIT_OK
 
 
-def _load_for_check(path: str):
-    """Load and compile a spec for checking: lint findings are not bad input, unloadable specs are."""
+_DONE = {"check": "checked", "export": "exported", "replay": "replayed"}
+
+
+def _load_for_check(path: str, command: str = "check"):
+    """Load and compile a spec for checking, or print its lint errors (as lint does) and return None.
+
+    No verdict on an invalid spec: whatever ``hexnet lint`` reports as an error (a value out of range,
+    a misspelt link the loader dropped, a section of the wrong shape, a duplicate key, a gait lifting
+    adjacent legs) is refused here, before anything is built.
+    """
     from hexnet.compiler import compile as compile_spec
     from hexnet.diagnostics import Severity
     from hexnet.errors import SpecError
-    from hexnet.spec import check
+    from hexnet.lint import load_linted
 
-    spec, diags = check(path)
-    if spec is not None:
+    spec, result = load_linted(path)
+    errors = [d for d in result.diagnostics if d.severity is Severity.ERROR]
+    if spec is not None and not errors:
         try:
             return compile_spec(spec)
-        except SpecError as exc:
-            diags = list(diags) + list(exc.diagnostics)
-    for d in sorted((d for d in diags if d.severity is Severity.ERROR), key=lambda d: d.sort_key()):
+        except SpecError as exc:  # lint expands the links as the compiler does: not expected, but never a verdict
+            errors = list(exc.diagnostics)
+    for d in errors:
         print(d.format(), file=sys.stderr)
-    print(f"hexnet: {path}: cannot be checked until these are fixed", file=sys.stderr)
+    print(f"hexnet {command}: {result.path}: {len(errors)} lint error{'s' if len(errors) != 1 else ''}; "
+          f"nothing was {_DONE.get(command, 'done')} ('hexnet lint {result.path}' shows every finding)",
+          file=sys.stderr)
     return None
 
 
@@ -547,12 +558,14 @@ def _check_options(args):
 
     delay: object = "spec"
     if args.max_delay is not None:
-        if args.max_delay == "unbounded":
+        text = args.max_delay.strip()
+        if text == "unbounded":
             delay = None
-        elif args.max_delay.isdigit():
-            delay = int(args.max_delay)
+        elif re.fullmatch(r"[0-9]+", text) and int(text) <= _MAX_DELAY:
+            delay = int(text)
         else:
-            raise _UsageExit(f"--max-delay must be a number or 'unbounded', not {args.max_delay!r}")
+            raise _UsageExit(f"--max-delay must be a whole number of world events from 0 to {_MAX_DELAY}, "
+                             f"or 'unbounded', not {args.max_delay!r}")
     words = {w.strip() for w in args.environment.split(",") if w.strip()}
     bad = words - {"bump", "slip", "crumble", "none", "unguarded"}
     if bad:
@@ -562,8 +575,10 @@ def _check_options(args):
         value = getattr(args, name)
         if value is not None and value < 1:
             raise _UsageExit(f"--{name.replace('_', '-')} must be at least 1")
-    if args.timeout is not None and args.timeout <= 0:
-        raise _UsageExit("--timeout must be positive")
+    if args.timeout is not None and not (0 < args.timeout < float("inf")):
+        raise _UsageExit(f"--timeout must be a positive number of seconds, not {args.timeout:g}")
+    if args.max_memory is not None and args.max_memory < 1:
+        raise _UsageExit("--max-memory must be at least 1 byte")
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
     return Options(Mode(args.mode), tuple(args.property), budget, env, delay,
                    first_violation=args.first_violation, reduce=not args.no_reduce)
@@ -579,6 +594,22 @@ def _environment(words: set[str]):
 
 class _UsageExit(Exception):
     pass
+
+
+_MAX_DELAY = 64  # as messages.max_delay in a spec
+
+
+def _check_property_names(graph, wanted) -> None:
+    """Unknown ``--property`` names are a usage error, said before anything is searched."""
+    from hexnet.errors import did_you_mean
+    from verify.check import property_names
+
+    known = property_names(graph)
+    for name in wanted:
+        if name not in known:
+            hint = did_you_mean(name, known)
+            raise _UsageExit(f"unknown property {name!r}" + (f"; {hint}" if hint else "")
+                             + " ('--list-properties' names them)")
 
 
 def cmd_check(args) -> int:
@@ -598,6 +629,7 @@ def cmd_check(args) -> int:
         return EXIT_OK
     try:
         options = _check_options(args)
+        _check_property_names(graph, options.properties)
         if args.backend == "spin":
             from verify.spin import check_spin
 
@@ -661,7 +693,7 @@ def cmd_replay(args) -> int:
     if not spec_path:
         print(f"{args.trace}: names no spec; give --spec PATH", file=sys.stderr)
         return EXIT_INPUT
-    graph = _load_for_check(spec_path)
+    graph = _load_for_check(spec_path, "replay")
     if graph is None:
         return EXIT_INPUT
     from hexnet.semantics import Mode
@@ -735,7 +767,7 @@ def _replay_world(args, model, cex, violated: list[str]) -> int | None:
 
 
 def cmd_export(args) -> int:
-    graph = _load_for_check(args.path)
+    graph = _load_for_check(args.path, "export")
     if graph is None:
         return EXIT_INPUT
     from verify.promela import export_promela

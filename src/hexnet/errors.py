@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Iterable
 
 if TYPE_CHECKING:
     from hexnet.diagnostics import Diagnostic
 
-__all__ = ["HexnetError", "SpecError", "UsageError", "SemanticsError", "SettleError"]
+__all__ = ["HexnetError", "SpecError", "UsageError", "SemanticsError", "SettleError", "did_you_mean"]
 
 
 class HexnetError(Exception):
@@ -35,3 +35,15 @@ class SemanticsError(HexnetError, ValueError):
 class SettleError(SemanticsError):
     """The network's messages never come to rest within one step (synchronous delivery, or the quiescent
     start): the semantics gives it no successor there. A property of the network, not a bug of hexnet."""
+
+
+def did_you_mean(name: str, known: Iterable[str]) -> str:
+    """``"did you mean 'tripod'?"`` for the closest of ``known`` to a misspelt ``name``, or ``""``.
+
+    For messages about unknown names (properties, gaits, ...): ``f"unknown gait {name!r}"`` plus
+    ``"; " + hint`` when there is one.
+    """
+    import difflib  # only when there is a typo to explain
+
+    close = difflib.get_close_matches(name, list(known), n=1, cutoff=0.6)
+    return f"did you mean {close[0]!r}?" if close else ""

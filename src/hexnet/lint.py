@@ -20,7 +20,7 @@ from hexnet.spec import Limits, check
 from hexnet.spec.model import LinkKind, Spec
 from hexnet.vocabulary import KINDS
 
-__all__ = ["LintResult", "lint_path", "lint_spec", "select", "exit_code"]
+__all__ = ["LintResult", "lint_path", "load_linted", "lint_spec", "select", "exit_code"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -36,6 +36,12 @@ def _d(span: Span, code: str, message: str, hint: str | None = None) -> Diagnost
 
 def lint_path(path: str | os.PathLike, limits: Limits = Limits()) -> LintResult:
     """Lint one file: load it, then run every network, gait and geometry check."""
+    return load_linted(path, limits)[1]
+
+
+def load_linted(path: str | os.PathLike, limits: Limits = Limits()) -> tuple[Spec | None, LintResult]:
+    """:func:`lint_path`, and the spec as loaded (``None`` if unusable): what ``check`` and ``export`` refuse
+    to go ahead on is exactly what lint reports as an error."""
     info: dict = {}
     spec, diags = check(path, limits, info)
     loaded = not any(d.code in LOAD_CODES for d in diags)
@@ -46,7 +52,7 @@ def lint_path(path: str | os.PathLike, limits: Limits = Limits()) -> LintResult:
         # dropped (a misspelt link makes a dead behavior); gait checks need only the robot.
         diags = diags + _gaits(spec)
     name = "<stdin>" if os.fspath(path) == "-" else os.fspath(path)
-    return LintResult(name, tuple(sorted(set(diags), key=Diagnostic.sort_key)), loaded)
+    return spec, LintResult(name, tuple(sorted(set(diags), key=Diagnostic.sort_key)), loaded)
 
 
 def lint_spec(spec: Spec) -> list[Diagnostic]:

@@ -8,7 +8,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Sequence
 
-from hexnet.errors import UsageError
+from hexnet.errors import UsageError, did_you_mean
 from hexnet.geometry import envelope_margin
 from hexnet.graph import NetGraph
 from hexnet.processes import alongside
@@ -131,7 +131,9 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
     wanted = list(options.properties) or list(known)
     unknown = [p for p in wanted if p not in known]
     if unknown:
-        raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
+        hint = did_you_mean(unknown[0], known)
+        raise UsageError(f"unknown property {unknown[0]!r}" + (f" ({hint})" if hint else "")
+                         + f"; known: {', '.join(sorted(known))}")
     t0 = time.perf_counter()
     # The gait-switching search is independent of the main one: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options) if "gait-switching" in wanted else None

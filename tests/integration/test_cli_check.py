@@ -67,10 +67,14 @@ def test_usage_and_input_errors_exit_2(capsys, tmp_path):
     assert rc == 2 and "not a counterexample" in err
 
 
-def test_a_spec_with_lint_findings_is_still_checked(capsys):
-    rc, out, _ = run(capsys, "check", "tests/specs/mutants/gait_adjacent_no_support.yaml",
-                     "--property", "adjacent-never-both-free")
-    assert rc == 1 and "VIOLATED" in out
+def test_a_spec_with_lint_errors_is_not_checked(capsys):
+    """No verdict on an invalid spec: lint's errors (here E301, E302) are printed and nothing is searched.
+    The API (verify.check.check) still checks such a mutant, to show what the error leads to."""
+    spec = "tests/specs/mutants/gait_adjacent_no_support.yaml"
+    rc, out, err = run(capsys, "check", spec, "--property", "adjacent-never-both-free")
+    assert rc == 2 and out == ""
+    assert f"{spec}:132:14: E301 gait 'wave' group 0 [0, 1] lifts adjacent legs 0&1" in err
+    assert "nothing was checked" in err
 
 
 def test_list_properties(capsys):
