@@ -770,9 +770,15 @@ def cmd_export(args) -> int:
     graph = _load_for_check(args.path, "export")
     if graph is None:
         return EXIT_INPUT
+    from hexnet.errors import UsageError
     from verify.promela import export_promela
 
-    _emit(export_promela(graph), args.output)
+    try:
+        text = export_promela(graph)
+    except UsageError as exc:  # what the export does not cover (too many legs, say): said, never exit 4
+        print(f"hexnet export: {args.path}: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    _emit(text, args.output)
     return EXIT_OK
 
 

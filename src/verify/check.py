@@ -18,7 +18,7 @@ from hexnet.vocabulary import FREE_GAIT, Phase
 from verify.counterexample import Counterexample, build
 from verify.liveness import fair_lasso
 from verify.model import Environment, Model
-from verify.search import Budget, Exploration, explore
+from verify.search import Allowance, Budget, BudgetSpent, Exploration, explore
 
 __all__ = ["Options", "PropertyResult", "Verdict", "check", "overall", "property_names", "BUILTIN_PROPERTIES"]
 
@@ -118,15 +118,28 @@ def _path(model: Model, ex: Exploration, state: int, extra: int = -1) -> list[Ev
 
 
 def check(graph: NetGraph, options: Options = Options()) -> Verdict:
-    """Check ``graph``'s properties; safety and deadlock in one breadth-first search."""
+    """Check ``graph``'s properties; safety and deadlock in one breadth-first search.
+
+    The budget's time and memory cover the whole check: building the model (symmetry detection) and
+    the reports after the search (liveness, gait cycles, stability) as well as the search itself.
+    """
+    import tracemalloc
+
+    tracing = options.budget.max_memory is not None and not tracemalloc.is_tracing()
+    if tracing:
+        tracemalloc.start()
     try:
         return _check(graph, options)
     except MemoryError:
         pass  # leaving this block frees the frames the error held (the model, the search), so a
+    finally:
+        if tracing:
+            tracemalloc.stop()
     raise MemoryError("the checker ran out of memory")  # fresh error can still be reported
 
 
 def _check(graph: NetGraph, options: Options) -> Verdict:
+    allowance = Allowance(options.budget)
     known = property_names(graph)
     wanted = list(options.properties) or list(known)
     unknown = [p for p in wanted if p not in known]
@@ -137,11 +150,16 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
     t0 = time.perf_counter()
     # The gait-switching search is independent of the main one: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options) if "gait-switching" in wanted else None
-    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
-                  reduce=options.reduce)
+    try:
+        model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
+                      reduce=options.reduce, allowance=allowance)
+    except BudgetSpent as spent:
+        if switching is not None:
+            switching()  # under the same budget: it ends as soon
+        return _unbuilt(graph, options, wanted, known, spent, time.perf_counter() - t0)
     liveness = "every-leg-recovers" in wanted
     movers = model.sem.movers if "bump-response" in wanted else ()
-    ex = explore(model, options.budget, keep_graph=liveness, response_movers=movers,
+    ex = explore(model, allowance.for_search(), keep_graph=liveness, response_movers=movers,
                  stop_on_finding=options.first_violation)
     results: list[PropertyResult] = []
     decided_by_search = [p for p in wanted if p not in ("every-leg-recovers", "gait-cycles", "gait-switching")]
@@ -154,9 +172,9 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
             results.append(PropertyResult(name, True if ex.complete else None, known[name]))
     extra: dict = {}
     if liveness:
-        results.append(_liveness(model, ex, known["every-leg-recovers"]))
+        results.append(_liveness(model, ex, known["every-leg-recovers"], allowance))
     if "gait-cycles" in wanted:
-        res, extra["gaits"] = _gait_cycles(graph, options)
+        res, extra["gaits"] = _gait_cycles(graph, options, allowance)
         results.append(dataclasses.replace(res, doc=known["gait-cycles"]))
     if switching is not None:
         results.append(dataclasses.replace(switching(), doc=known["gait-switching"]))
@@ -179,7 +197,20 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
                 "stored_bytes_per_state": round(ex.stored_bytes / ex.states) if ex.states else None,
                 "symmetry": _symmetry_report(model, liveness)}
     return Verdict(verdict, results, ex.states, ex.transitions, ex.depth, options.mode.value, model.max_delay,
-                   "native", assumptions, stability(model, ex), coverage, time.perf_counter() - t0, extra, ex.seconds)
+                   "native", assumptions, stability(model, ex, allowance), coverage, time.perf_counter() - t0, extra,
+                   ex.seconds)
+
+
+def _unbuilt(graph: NetGraph, options: Options, wanted: list[str], known: dict[str, str], spent: BudgetSpent,
+             seconds: float) -> Verdict:
+    """The report of a check whose budget ran out before the search began: nothing decided, and where it stopped."""
+    delay = graph.spec.messages.max_delay if options.max_delay == "spec" else options.max_delay
+    results = [PropertyResult(name, None, known[name]) for name in wanted]
+    coverage = {"complete": False, "stopped_by": spent.reason, "stopped_while": spent.phase, "frontier": 0,
+                "reduced": options.reduce}
+    return Verdict("inconclusive", results, 0, 0, 0, options.mode.value,
+                   None if options.mode is Mode.SYNC else delay,  # type: ignore[arg-type]
+                   "native", [], {}, coverage, seconds)
 
 
 def overall(results: Sequence[PropertyResult]) -> str:
@@ -204,10 +235,12 @@ def _bytes_per_state(ex: Exploration) -> int | None:
     return int(ex.peak_bytes / ex.states)
 
 
-def _liveness(model: Model, ex: Exploration, doc: str) -> PropertyResult:
+def _liveness(model: Model, ex: Exploration, doc: str, allowance: Allowance | None = None) -> PropertyResult:
     if not ex.complete:
         return PropertyResult("every-leg-recovers", None, doc)
     for leg in range(model.sem.legs):
+        if allowance is not None and allowance.spent():
+            return PropertyResult("every-leg-recovers", None, doc)  # the budget ran out between two legs
         lasso = fair_lasso(ex, leg)
         if lasso is not None:
             stem, loop = lasso
@@ -244,18 +277,25 @@ def _index_of(model: Model, ex: Exploration, state) -> int:
     return ex.index_of(model.key(state))  # type: ignore[attr-defined]
 
 
-def _gait_cycles(graph: NetGraph, options: Options) -> tuple[PropertyResult, dict]:
+def _gait_cycles(graph: NetGraph, options: Options, allowance: Allowance | None = None) -> tuple[PropertyResult, dict]:
     """Start in each declared gait: every group must be advanced to, in the gait's order, forever."""
     report = {}
     for gait in graph.gaits:
-        model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
-                      max_delay=options.max_delay, gait=gait.name, reduce=options.reduce)
+        try:
+            model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
+                          max_delay=options.max_delay, gait=gait.name, reduce=options.reduce, allowance=allowance)
+        except BudgetSpent:
+            report[gait.name] = {"cycle": None, "groups": []}
+            return PropertyResult("gait-cycles", None, ""), report
         s = model.initial()
         order: list[tuple[int, ...]] = [s.net.mem[model.sem.raisers[0]].group] if model.sem.raisers else []
         # Follow one run, choosing the first possible event each time: a gait is a cycle if the
         # groups come round in order, each time.
         seen_cycle = False
-        for _ in range(20_000):
+        for n in range(20_000):
+            if allowance is not None and n % 256 == 255 and allowance.spent():
+                report[gait.name] = {"cycle": None, "groups": [list(g) for g in order[:len(gait.groups) + 1]]}
+                return PropertyResult("gait-cycles", None, ""), report
             events = model.events(s)
             if not events:
                 break
@@ -276,10 +316,14 @@ def _gait_cycles(graph: NetGraph, options: Options) -> tuple[PropertyResult, dic
 
 
 def _gait_switching(graph: NetGraph, options: Options) -> PropertyResult:
+    allowance = Allowance(options.budget)  # started with the main search: its own count from (about) the same time
     names = [g.name for g in graph.gaits] + [FREE_GAIT]
-    model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
-                  max_delay=options.max_delay, gaits=names, reduce=options.reduce)
-    ex = explore(model, options.budget, stop_on_finding=True)
+    try:
+        model = Model(graph, options.mode, environment=Environment(bumps=False, slips=False),
+                      max_delay=options.max_delay, gaits=names, reduce=options.reduce, allowance=allowance)
+    except BudgetSpent:
+        return PropertyResult("gait-switching", None, "")
+    ex = explore(model, allowance.for_search(), stop_on_finding=True)
     bad = [f for f in ex.findings.values() if f.prop != "bump-response"]
     if bad:
         f = bad[0]
@@ -288,7 +332,7 @@ def _gait_switching(graph: NetGraph, options: Options) -> PropertyResult:
     return PropertyResult("gait-switching", True if ex.complete else None, "")
 
 
-def stability(model: Model, ex: Exploration) -> dict:
+def stability(model: Model, ex: Exploration, allowance: Allowance | None = None) -> dict:
     """Minimum CoG margin over reachable support sets, and the largest stride adjacency alone keeps stable."""
     geo = model.inv.geometry
     out: dict = {"min_margin_m": None, "min_margin_support": None, "required_margin_m": geo.min_margin}
@@ -298,16 +342,30 @@ def stability(model: Model, ex: Exploration) -> dict:
         out["min_margin_m"] = round(m, 6) if math.isfinite(m) else None
         out["min_margin_support"] = list(support)
         out["supports_reached"] = len(ex.supports)
-    out["largest_stable_stride_m"] = largest_stable_stride(model)
+    try:
+        out["largest_stable_stride_m"] = largest_stable_stride(model, allowance=allowance)
+    except _TooMany as why:
+        out["largest_stable_stride_m"] = None
+        out["largest_stable_stride_not_computed"] = str(why)
     out["stride_m"] = geo.stride
     return out
 
 
-def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
+MAX_SUPPORT_SETS = 1 << 16
+"""The most support sets :func:`largest_stable_stride` enumerates (a 64-leg ladder has ~10**12)."""
+
+
+class _TooMany(Exception):
+    pass
+
+
+def _adjacency_supports(model: Model, limit: int | None = None, allowance: Allowance | None = None
+                        ) -> list[tuple[int, ...]]:
     """Every support set the adjacency rule alone allows: the free legs pairwise non-adjacent.
 
     The free sets are the independent sets of the adjacency graph, built leg by leg: as many
-    as there are (n + 1 for n mutually adjacent legs), not one try per subset of 2**n.
+    as there are (n + 1 for n mutually adjacent legs), not one try per subset of 2**n. More than
+    ``limit`` of them, or the ``allowance`` spent, raise :class:`_TooMany` (with the reason).
     """
     legs = model.sem.legs
     adj = [frozenset(model.sem._adjacent[i]) for i in range(legs)]
@@ -315,6 +373,10 @@ def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
 
     def extend(start: int, free: frozenset[int]) -> None:
         out.append(tuple(i for i in range(legs) if i not in free))
+        if limit is not None and len(out) > limit:
+            raise _TooMany(f"the adjacency rule allows more than {limit:,} support sets")
+        if allowance is not None and len(out) % 1024 == 0 and allowance.spent():
+            raise _TooMany(f"stopped by {allowance.spent()} after {len(out):,} support sets")
         for i in range(start, legs):
             if not adj[i] & free:
                 extend(i + 1, free | {i})
@@ -323,12 +385,20 @@ def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
     return out
 
 
-def largest_stable_stride(model: Model, resolution: float = 0.001) -> float | None:
-    """The largest stride for which every support set the adjacency rule allows keeps min_margin."""
+def largest_stable_stride(model: Model, resolution: float = 0.001, *, allowance: Allowance | None = None
+                          ) -> float | None:
+    """The largest stride for which every support set the adjacency rule allows keeps min_margin.
+
+    Raises :class:`_TooMany` past :data:`MAX_SUPPORT_SETS` support sets or when ``allowance`` is spent.
+    """
     geo = model.inv.geometry
-    supports = _adjacency_supports(model)
+    supports = _adjacency_supports(model, MAX_SUPPORT_SETS, allowance)
 
     def ok(stride: float) -> bool:
+        if allowance is not None:
+            reason = allowance.spent()
+            if reason:
+                raise _TooMany(f"stopped by {reason}")
         g = dataclasses.replace(geo, stride=stride)
         return all(envelope_margin(g, s)[0] >= geo.min_margin for s in supports)
 

@@ -82,12 +82,13 @@ class Model:
 
     ``max_delay`` (world events a message may be overtaken by; ``None`` unbounded) defaults
     to the spec's ``messages.max_delay``. ``gaits`` lists gaits raise_legs may be switched to
-    at any time (exploring gait switching).
+    at any time (exploring gait switching). ``allowance`` (:class:`verify.search.Allowance`): the check's
+    time and memory, which the symmetry detection spends too (it raises ``BudgetSpent`` when they run out).
     """
 
     def __init__(self, graph: NetGraph, mode: Mode = Mode.ASYNC, *, environment: Environment | None = None,
                  max_delay: int | None | str = "spec", gaits: Sequence[str] = (), gait: str | None = None,
-                 reduce: bool = True, symmetry: bool = True):
+                 reduce: bool = True, symmetry: bool = True, allowance=None):
         self.graph = graph
         self.reduce = reduce
         self.mode = mode
@@ -147,7 +148,9 @@ class Model:
         if reduce and symmetry:
             from verify.symmetry import automorphisms
 
-            self.symmetry = automorphisms(self)
+            if allowance is not None:
+                allowance.check("building the model")
+            self.symmetry = automorphisms(self, allowance)
 
     # -- structure ---------------------------------------------------------------------------
     def _relevant_nodes(self) -> frozenset[int]:

@@ -89,6 +89,10 @@ def _options(options):
     return options
 
 
+MAX_LEGS = 14
+"""The widest robot the export writes: stable_tab has 2**legs entries, each a margin over the stride envelope."""
+
+
 def translate(graph: NetGraph, options=None, *, report_once: bool = True) -> PromelaModel:
     """Translate ``graph`` under ``options``; raises :class:`UsageError` for what is not covered.
 
@@ -134,8 +138,11 @@ class _Writer:
         self.movers = sem.movers
         self.lowerers = sem.lowerers
         self.mask_t = "byte" if self.L <= 8 else "short" if self.L <= 15 else "int"
-        if self.L > 30:
-            raise UsageError("the Promela export covers robots with at most 30 legs")
+        if self.L > MAX_LEGS:
+            raise UsageError(f"the Promela export covers robots with at most {MAX_LEGS} legs, and this one has "
+                             f"{self.L}: it tabulates the CoG margin of every one of the 2**legs support sets "
+                             f"(stable_tab; 16,384 at {MAX_LEGS} legs, minutes to compute), and its leg masks are "
+                             "32-bit integers. The native checker has no such limit: hexnet check")
         self.groups: dict[int, tuple[int, ...]] = {}
         for g in model._groups:
             mask = _mask(g)

@@ -22,6 +22,8 @@ def format_verdict(v: Verdict, path: str) -> str:
     if st.get("largest_stable_stride_m") is not None:
         lines.append(f"  stability: the adjacency rule alone keeps the margin for strides up to "
                      f"{st['largest_stable_stride_m']:.3f} m (this spec: {st['stride_m']:.3f} m)")
+    elif st.get("largest_stable_stride_not_computed"):
+        lines.append(f"  stability: the largest stable stride was not computed: {st['largest_stable_stride_not_computed']}")
     cov = v.coverage
     sym = cov.get("symmetry")
     if sym and sym.get("used"):
@@ -30,12 +32,16 @@ def format_verdict(v: Verdict, path: str) -> str:
                      f"leg permutations (identity and {perms})")
     elif cov.get("reduced") is False:
         lines.append("  reductions: none (--no-reduce)")
-    if not cov.get("complete", True):
+    if cov.get("stopped_while"):
+        lines.append(f"  inconclusive: stopped by {cov['stopped_by']} while {cov['stopped_while']}, before the "
+                     "search began: no state was explored and nothing was decided")
+    elif not cov.get("complete", True):
         lines.append(f"  inconclusive: stopped by {cov['stopped_by']} after {v.states} states, depth {v.depth}, "
                      f"{cov['frontier']} states left unexplored; properties marked 'not decided' were not "
                      "violated in the part explored")
-    lines.append("  assumptions:")
-    lines += [f"    - {a}" for a in v.assumptions]
+    if v.assumptions:
+        lines.append("  assumptions:")
+        lines += [f"    - {a}" for a in v.assumptions]
     for p in v.properties:
         if p.counterexample is not None:
             lines.append("")

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from hexnet.semantics import Event, EventKind, NetState, Percept
 from verify.model import Model, ModelState, digest
 
-__all__ = ["Budget", "Finding", "Exploration", "explore"]
+__all__ = ["Budget", "Allowance", "BudgetSpent", "Finding", "Exploration", "explore"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -30,6 +30,46 @@ class Budget:
     max_memory: int | None = None  # bytes of Python heap traced during the search
     timeout: float | None = None  # seconds
     max_depth: int | None = None
+
+
+class BudgetSpent(Exception):
+    """A budget ran out outside the search (building the model, say): ``reason`` and ``phase`` say which, where."""
+
+    def __init__(self, reason: str, phase: str):
+        super().__init__(f"{reason} while {phase}")
+        self.reason, self.phase = reason, phase
+
+
+class Allowance:
+    """A :class:`Budget`'s time and memory over a whole check, from its start: what model building and the
+    reports around the search spend, the search does not get (``for_search``). Memory is the Python heap
+    traced since the check began (only when ``max_memory`` is set)."""
+
+    def __init__(self, budget: Budget):
+        self.budget = budget
+        self.t0 = time.perf_counter()
+
+    def spent(self) -> str | None:
+        b = self.budget
+        if b.timeout is not None and time.perf_counter() - self.t0 >= b.timeout:
+            return "timeout"
+        if b.max_memory is not None and tracemalloc.is_tracing() and tracemalloc.get_traced_memory()[0] >= b.max_memory:
+            return "max-memory"
+        return None
+
+    def check(self, phase: str) -> None:
+        """Raise :class:`BudgetSpent` if the time or the memory is spent."""
+        reason = self.spent()
+        if reason:
+            raise BudgetSpent(reason, phase)
+
+    def for_search(self) -> Budget:
+        """The budget left for a search starting now."""
+        b = self.budget
+        if b.timeout is None:
+            return b
+        left = max(b.timeout - (time.perf_counter() - self.t0), 1e-6)
+        return Budget(b.max_states, b.max_memory, left, b.max_depth)
 
 
 @dataclass(frozen=True, slots=True)
@@ -101,7 +141,7 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
     out = Exploration()
     inv = model.inv
     t0 = time.perf_counter()
-    tracing = budget.max_memory is not None
+    tracing = budget.max_memory is not None and not tracemalloc.is_tracing()  # a whole check may trace already
     if tracing:
         tracemalloc.start()
     s0 = model.initial()
@@ -243,8 +283,9 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
         out.stored_bytes = (sys.getsizeof(seen) + len(seen) * sys.getsizeof(one)
                             + len(out.parent) * out.parent.itemsize + len(out.via) * out.via.itemsize)
     out.depth = depth
-    if tracing:
+    if budget.max_memory is not None:
         out.peak_bytes = tracemalloc.get_traced_memory()[1]
+    if tracing:
         tracemalloc.stop()
     return out
 

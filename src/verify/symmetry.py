@@ -107,19 +107,31 @@ def _candidates(legs: int, adjacency: set[frozenset[int]]):
     yield from extend()
 
 
-def automorphisms(model) -> SymmetryReport:
-    """Every non-identity leg permutation that is a verified automorphism of ``model``'s network."""
+def automorphisms(model, allowance=None) -> SymmetryReport:
+    """Every non-identity leg permutation that is a verified automorphism of ``model``'s network.
+
+    ``allowance`` (a :class:`verify.search.Allowance`): raise its :class:`~verify.search.BudgetSpent` when the
+    check's time or memory runs out here (up to 8! candidates, each verified over 2**legs support sets).
+    """
     sem = model.sem
     adjacency = {frozenset((i, j)) for i in range(sem.legs) for j in sem._adjacent[i]}
     found, rejected = [], []
     cache = _Cache(model)
-    for perm in _candidates(sem.legs, adjacency):
+    for n, perm in enumerate(_candidates(sem.legs, adjacency)):
+        if allowance is not None and n % 16 == 0:
+            allowance.check(f"looking for symmetries (leg permutation {n + 1} of up to {_factorial(sem.legs) - 1})")
         auto, reason = _verify(model, perm, cache)
         if auto is None:
             rejected.append((perm, reason))
         else:
             found.append(auto)
     return SymmetryReport(tuple(found), tuple(rejected))
+
+
+def _factorial(n: int) -> int:
+    import math
+
+    return math.factorial(n)
 
 
 class _Cache:
