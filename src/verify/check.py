@@ -147,7 +147,7 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
         hint = did_you_mean(unknown[0], known)
         raise UsageError(f"unknown property {unknown[0]!r}" + (f" ({hint})" if hint else "")
                          + f"; known: {', '.join(sorted(known))}")
-    t0 = time.perf_counter()
+    t0 = allowance.t0
     # The gait-switching search is independent of the main one: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options) if "gait-switching" in wanted else None
     try:

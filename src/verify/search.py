@@ -144,6 +144,8 @@ def _explore(model: Model, budget: Budget, keep_graph: bool, response_movers: tu
     tracing = budget.max_memory is not None and not tracemalloc.is_tracing()  # a whole check may trace already
     if tracing:
         tracemalloc.start()
+    elif budget.max_memory is not None:
+        tracemalloc.reset_peak()  # peak_bytes: the search's peak (the model it started with included)
     s0 = model.initial()
     raw0 = model.encode(s0)
     # Liveness follows one leg, which a leg permutation moves: it needs the unreduced graph.

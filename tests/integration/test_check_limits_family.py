@@ -114,18 +114,21 @@ def test_max_depth(family, capsys, n):
 
 @pytest.mark.parametrize("n", SIZES)
 def test_max_memory(family, capsys, n):
-    """The heap the search holds (traced from its start), at its peak, within 110 % of 1 MiB."""
-    budget = 1 * MIB
-    data, _ = _partial(capsys, family[n], "--max-memory", "1MiB")
+    """The heap the check holds (traced from its start: the model, 1.2 MiB at 40 legs, counts too), at its
+    peak during the search, within 110 % of the budget: 1 MiB for n = 10 (its whole search fits in 2), else 2."""
+    mib = 1 if n == 10 else 2
+    budget = mib * MIB
+    data, _ = _partial(capsys, family[n], "--max-memory", f"{mib}MiB")
     assert data["coverage"]["stopped_by"] == "max-memory"
     peak = data["coverage"]["bytes_per_state"] * data["states"]  # bytes_per_state is the peak / states
-    assert 0.99 * budget <= peak <= 1.1 * budget, f"peak {peak / MIB:.3f} MiB for a 1 MiB budget"
+    assert 0.99 * budget <= peak <= 1.1 * budget, f"peak {peak / MIB:.3f} MiB for a {mib} MiB budget"
 
 
 @pytest.mark.parametrize("n", SIZES)
 def test_timeout(family, capsys, n):
-    """The search (``timing.search_s``) stops within 110 % of --timeout (plus 30 ms of scheduling on a
-    loaded machine); the CLI call returns within that plus its start-up, measured here as the same
+    """The check (``timing.seconds``: building the model, the search and the report) stops within 110 % of
+    --timeout (plus 30 ms of scheduling on a loaded machine), the search (``timing.search_s``) within what
+    the building left; the CLI call returns within that plus its start-up, measured here as the same
     call stopped at depth 1 (load, compile, fork, the checker's set-up and report, JSON), allowed 1.5
     times over for a busy machine. n = 10 has 1,024 states only: its budget is 0.1 s, the others' 0.5 s."""
     budget = 0.1 if n == 10 else 0.5
@@ -134,17 +137,18 @@ def test_timeout(family, capsys, n):
     assert data["coverage"]["stopped_by"] == "timeout"
     # The search looks at the clock every 16 transitions (a few ms here); on a loaded machine the
     # process may also wait for a CPU between two looks: 30 ms of slack for that, no more.
-    assert budget <= data["timing"]["search_s"] <= 1.1 * budget + SCHEDULING, (
-        f"--timeout {budget}: the search ran {data['timing']['search_s']} s; allowed 1.1 x {budget} s "
+    assert budget <= data["timing"]["seconds"] <= 1.1 * budget + SCHEDULING, (
+        f"--timeout {budget}: the check ran {data['timing']['seconds']} s; allowed 1.1 x {budget} s "
         f"+ {SCHEDULING} s for a busy machine's scheduling")
+    assert 0 < data["timing"]["search_s"] <= data["timing"]["seconds"]
     allowed = 1.1 * budget + SCHEDULING + 1.5 * startup
     assert wall <= allowed, (f"--timeout {budget}: the call took {wall:.3f} s; allowed 1.1 x {budget} s + "
                              f"{SCHEDULING} s + 1.5 x {startup:.3f} s start-up (the same call with --max-depth 1)"
                              f" = {allowed:.3f} s")
 
 
-@pytest.mark.parametrize("budget", [["--max-states", "500"], ["--max-depth", "2"], ["--timeout", "0.5"],
-                                    ["--max-memory", "1MiB"]], ids=lambda b: b[0])
+@pytest.mark.parametrize("budget", [["--max-states", "500"], ["--max-depth", "2"], ["--timeout", "2"],
+                                    ["--max-memory", "2MiB"]], ids=lambda b: b[0])
 def test_violations_found_before_the_budget_are_reported(family, capsys, budget):
     """Two legs lowering break adjacency at depth 2: found before any budget stops the search. The
     verdict is then 'violated' (exit 1), with the shortest counterexample, the other property not
