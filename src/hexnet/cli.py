@@ -612,7 +612,41 @@ def _check_property_names(graph, wanted) -> None:
                              + " ('--list-properties' names them)")
 
 
+class _Signalled(BaseException):
+    """SIGINT or SIGTERM reached ``hexnet check``: its search processes are stopped on the way out."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _on_signal(signum, frame) -> None:
+    import signal
+
+    for sig in (signal.SIGINT, signal.SIGTERM):  # a second Ctrl-C while stopping never prints a traceback
+        signal.signal(sig, signal.SIG_IGN)
+    raise _Signalled(signum)
+
+
 def cmd_check(args) -> int:
+    """``hexnet check``; SIGINT and SIGTERM stop the search's processes and exit 130 or 143."""
+    import signal
+
+    before = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        code = _cmd_check(args)
+    except _Signalled:
+        raise  # the handlers stay ignored: the process is on its way out
+    except BaseException:
+        for sig, handler in before.items():
+            signal.signal(sig, handler)
+        raise
+    for sig, handler in before.items():
+        signal.signal(sig, handler)
+    return code
+
+
+def _cmd_check(args) -> int:
     import json
 
     graph = _load_for_check(args.path)
@@ -797,6 +831,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("hexnet: interrupted", file=sys.stderr)
         return 130
+    except _Signalled as exc:  # hexnet check: its search processes are stopped already
+        import signal
+
+        print(f"hexnet: {'interrupted' if exc.signum == signal.SIGINT else 'terminated'}", file=sys.stderr)
+        return 128 + exc.signum
     except BrokenPipeError:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())

@@ -5,10 +5,14 @@ from __future__ import annotations
 import multiprocessing
 import os
 import pickle
+import signal
 import sys
 from typing import Callable
 
 __all__ = ["ChildDied", "can_fork", "start_in_child", "alongside"]
+
+_IN_CHILD = False
+"""True in a process :func:`start_in_child` forked: its own children share its process group."""
 
 
 class ChildDied(Exception):
@@ -40,7 +44,16 @@ def start_in_child(fn: Callable, *args) -> Callable[[], object]:
     ctx = multiprocessing.get_context("fork")
     reader, writer = ctx.Pipe(duplex=False)
 
+    leader = not _IN_CHILD  # the first child leads a process group: its children (alongside) join it
+
     def run() -> None:
+        global _IN_CHILD
+        _IN_CHILD = True
+        if leader:
+            _own_group()
+        # The parent decides what an interrupt means; the child dies of it (the parent stops the group).
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
         try:
             outcome = (True, fn(*args))
         except BaseException as exc:  # noqa: BLE001 - handed to the parent, which raises it
@@ -52,6 +65,8 @@ def start_in_child(fn: Callable, *args) -> Callable[[], object]:
 
     child = ctx.Process(target=run, daemon=False)
     child.start()
+    if leader:
+        _own_group(child.pid)  # from both sides: a signal right after the fork finds the group made
     writer.close()
 
     def wait():
@@ -59,6 +74,9 @@ def start_in_child(fn: Callable, *args) -> Callable[[], object]:
             data = reader.recv_bytes()
         except EOFError:
             data = None
+        except BaseException:  # KeyboardInterrupt, or the caller's SIGTERM handler: stop the child and its own
+            _stop(child, leader)
+            raise
         child.join()
         if data is None:
             code = child.exitcode
@@ -71,3 +89,30 @@ def start_in_child(fn: Callable, *args) -> Callable[[], object]:
             return value
         raise value
     return wait
+
+
+def _own_group(pid: int = 0) -> None:
+    try:
+        os.setpgid(pid, pid or os.getpid())
+    except OSError:  # already done by the other side, or the child has ended
+        pass
+
+
+def _stop(child, leader: bool, grace: float = 2.0) -> None:
+    """End ``child`` and, when it leads a process group, every process in it; reap the child."""
+    def send(sig: int) -> None:
+        try:
+            if leader:
+                os.killpg(child.pid, sig)
+            else:
+                os.kill(child.pid, sig)
+        except OSError:  # gone already
+            pass
+
+    send(signal.SIGTERM)
+    child.join(grace)
+    if child.exitcode is None:
+        send(signal.SIGKILL)
+        child.join()
+    elif leader:
+        send(signal.SIGKILL)  # the child has gone; what it started, if anything is left of it, goes too
