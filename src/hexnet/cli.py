@@ -226,8 +226,11 @@ def build_parser() -> argparse.ArgumentParser:
         "free/contact exclusive, CoG inside the support polygon, no leg recovered twice in a row, no deadlock, "
         "bounded FIFOs, bump response, every leg recovers, gait cycles, gait switching). A violation prints "
         "the shortest sequence of events that reaches it, with the YAML location of every link involved.",
-        epilog="Exit codes: 0 every property holds, 1 some property is violated, 2 the spec cannot be loaded "
-               "or a usage error, 3 inconclusive (a budget ran out: what was covered is reported).")
+        epilog="A spec with lint errors is not checked: lint's findings are printed (exit 2). --timeout and "
+               "--max-memory bound the whole check (building the model, the search, the report). "
+               "Exit codes: 0 every property holds, 1 some property is violated, 2 the spec cannot be loaded, "
+               "has lint errors, or a usage error, 3 inconclusive (a budget ran out: what was covered is "
+               "reported), 130/143 stopped by SIGINT/SIGTERM (the search processes with it).")
     check.add_argument("path", help="the spec file")
     check.add_argument("--mode", choices=["async", "sync"], default="async",
                        help="message delivery: async (a send and its delivery are separate events; default) "
@@ -249,8 +252,9 @@ def build_parser() -> argparse.ArgumentParser:
                             "(to compare: the verdicts must be the same)")
     check.add_argument("--max-states", type=int, default=None, metavar="N", help="stop after N states (exit 3)")
     check.add_argument("--max-memory", type=parse_size, default=None, metavar="SIZE",
-                       help="stop when the search holds this much memory, e.g. 500MB (exit 3)")
-    check.add_argument("--timeout", type=float, default=None, metavar="S", help="stop after S seconds (exit 3)")
+                       help="stop when the check holds this much memory, e.g. 500MB (exit 3)")
+    check.add_argument("--timeout", type=float, default=None, metavar="S",
+                       help="stop after S seconds, model building included (exit 3)")
     check.add_argument("--max-depth", type=int, default=None, metavar="D", help="stop at depth D (exit 3)")
     check.add_argument("--format", choices=["text", "json"], default="text", help="output format (default text)")
     check.add_argument("--backend", choices=["native", "spin"], default="native",
@@ -286,7 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
     export = sub.add_parser("export", help="export a network's model (promela for SPIN)",
                             description="Write the network as a model for another tool. 'promela' writes a "
                             "Promela model equivalent to the native checker's (geometry as precomputed "
-                            "tables of stable support sets).")
+                            "tables of stable support sets, so at most 14 legs).",
+                            epilog="Exit 0 written, 2 the spec cannot be loaded, has lint errors (printed), or is "
+                                   "outside what the export covers.")
     export.add_argument("format", choices=["promela"], help="the model language")
     export.add_argument("path", help="the spec file")
     export.add_argument("-o", "--output", help="output file (default: stdout)")
