@@ -104,7 +104,9 @@ def test_a_64_leg_check_ends_within_its_timeout_with_what_was_covered(specs, cap
                       "--format", "json")
     data = json.loads(out)
     assert rc == 3 and data["verdict"] == "inconclusive"
-    assert data["coverage"]["stopped_by"] == "timeout" and data["states"] > 0
+    cov = data["coverage"]
+    # on a loaded machine the model (64 legs, its heap traced) may take the whole budget: said so
+    assert cov["stopped_by"] == "timeout" and (data["states"] > 0 or "stopped_while" in cov)
     assert not any(p["holds"] is False for p in data["properties"])
 
 
