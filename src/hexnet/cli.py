@@ -226,8 +226,11 @@ def build_parser() -> argparse.ArgumentParser:
         "free/contact exclusive, CoG inside the support polygon, no leg recovered twice in a row, no deadlock, "
         "bounded FIFOs, bump response, every leg recovers, gait cycles, gait switching). A violation prints "
         "the shortest sequence of events that reaches it, with the YAML location of every link involved.",
-        epilog="Exit codes: 0 every property holds, 1 some property is violated, 2 the spec cannot be loaded "
-               "or a usage error, 3 inconclusive (a budget ran out: what was covered is reported).")
+        epilog="A spec with lint errors is not checked: lint's findings are printed (exit 2). --timeout and "
+               "--max-memory bound the whole check (building the model, the search, the report). "
+               "Exit codes: 0 every property holds, 1 some property is violated, 2 the spec cannot be loaded, "
+               "has lint errors, or a usage error, 3 inconclusive (a budget ran out: what was covered is "
+               "reported), 130/143 stopped by SIGINT/SIGTERM (the search processes with it).")
     check.add_argument("path", help="the spec file")
     check.add_argument("--mode", choices=["async", "sync"], default="async",
                        help="message delivery: async (a send and its delivery are separate events; default) "
@@ -252,8 +255,9 @@ def build_parser() -> argparse.ArgumentParser:
                             "(to compare: the verdicts must be the same)")
     check.add_argument("--max-states", type=int, default=None, metavar="N", help="stop after N states (exit 3)")
     check.add_argument("--max-memory", type=parse_size, default=None, metavar="SIZE",
-                       help="stop when the search holds this much memory, e.g. 500MB (exit 3)")
-    check.add_argument("--timeout", type=float, default=None, metavar="S", help="stop after S seconds (exit 3)")
+                       help="stop when the check holds this much memory, e.g. 500MB (exit 3)")
+    check.add_argument("--timeout", type=float, default=None, metavar="S",
+                       help="stop after S seconds, model building included (exit 3)")
     check.add_argument("--max-depth", type=int, default=None, metavar="D", help="stop at depth D (exit 3)")
     check.add_argument("--format", choices=["text", "json"], default="text", help="output format (default text)")
     check.add_argument("--backend", choices=["native", "spin"], default="native",
@@ -289,7 +293,9 @@ def build_parser() -> argparse.ArgumentParser:
     export = sub.add_parser("export", help="export a network's model (promela for SPIN)",
                             description="Write the network as a model for another tool. 'promela' writes a "
                             "Promela model equivalent to the native checker's (geometry as precomputed "
-                            "tables of stable support sets).")
+                            "tables of stable support sets, so at most 14 legs).",
+                            epilog="Exit 0 written, 2 the spec cannot be loaded, has lint errors (printed), or is "
+                                   "outside what the export covers.")
     export.add_argument("format", choices=["promela"], help="the model language")
     export.add_argument("path", help="the spec file")
     export.add_argument("-o", "--output", help="output file (default: stdout)")
@@ -524,22 +530,33 @@ def cmd_terrain(args) -> int:
     return EXIT_OK
 
 
-def _load_for_check(path: str):
-    """Load and compile a spec for checking: lint findings are not bad input, unloadable specs are."""
+_DONE = {"check": "checked", "export": "exported", "replay": "replayed"}
+
+
+def _load_for_check(path: str, command: str = "check"):
+    """Load and compile a spec for checking, or print its lint errors (as lint does) and return None.
+
+    No verdict on an invalid spec: whatever ``hexnet lint`` reports as an error (a value out of range,
+    a misspelt link the loader dropped, a section of the wrong shape, a duplicate key, a gait lifting
+    adjacent legs) is refused here, before anything is built.
+    """
     from hexnet.compiler import compile as compile_spec
     from hexnet.diagnostics import Severity
     from hexnet.errors import SpecError
-    from hexnet.spec import check
+    from hexnet.lint import load_linted
 
-    spec, diags = check(path)
-    if spec is not None:
+    spec, result = load_linted(path)
+    errors = [d for d in result.diagnostics if d.severity is Severity.ERROR]
+    if spec is not None and not errors:
         try:
             return compile_spec(spec)
-        except SpecError as exc:
-            diags = list(diags) + list(exc.diagnostics)
-    for d in sorted((d for d in diags if d.severity is Severity.ERROR), key=lambda d: d.sort_key()):
+        except SpecError as exc:  # lint expands the links as the compiler does: not expected, but never a verdict
+            errors = list(exc.diagnostics)
+    for d in errors:
         print(d.format(), file=sys.stderr)
-    print(f"hexnet: {path}: cannot be checked until these are fixed", file=sys.stderr)
+    print(f"hexnet {command}: {result.path}: {len(errors)} lint error{'s' if len(errors) != 1 else ''}; "
+          f"nothing was {_DONE.get(command, 'done')} ('hexnet lint {result.path}' shows every finding)",
+          file=sys.stderr)
     return None
 
 
@@ -550,12 +567,14 @@ def _check_options(args):
 
     delay: object = "spec"
     if args.max_delay is not None:
-        if args.max_delay == "unbounded":
+        text = args.max_delay.strip()
+        if text == "unbounded":
             delay = None
-        elif args.max_delay.isdigit():
-            delay = int(args.max_delay)
+        elif re.fullmatch(r"[0-9]+", text) and int(text) <= _MAX_DELAY:
+            delay = int(text)
         else:
-            raise _UsageExit(f"--max-delay must be a number or 'unbounded', not {args.max_delay!r}")
+            raise _UsageExit(f"--max-delay must be a whole number of world events from 0 to {_MAX_DELAY}, "
+                             f"or 'unbounded', not {args.max_delay!r}")
     words = {w.strip() for w in args.environment.split(",") if w.strip()}
     bad = words - {"bump", "slip", "crumble", "none", "unguarded"}
     if bad:
@@ -565,8 +584,10 @@ def _check_options(args):
         value = getattr(args, name)
         if value is not None and value < 1:
             raise _UsageExit(f"--{name.replace('_', '-')} must be at least 1")
-    if args.timeout is not None and args.timeout <= 0:
-        raise _UsageExit("--timeout must be positive")
+    if args.timeout is not None and not (0 < args.timeout < float("inf")):
+        raise _UsageExit(f"--timeout must be a positive number of seconds, not {args.timeout:g}")
+    if args.max_memory is not None and args.max_memory < 1:
+        raise _UsageExit("--max-memory must be at least 1 byte")
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
     return Options(Mode(args.mode), tuple(args.property), budget, env, delay,
                    first_violation=args.first_violation, reduce=not args.no_reduce, gaits=tuple(args.gait))
@@ -584,7 +605,57 @@ class _UsageExit(Exception):
     pass
 
 
+_MAX_DELAY = 64  # as messages.max_delay in a spec
+
+
+def _check_property_names(graph, wanted) -> None:
+    """Unknown ``--property`` names are a usage error, said before anything is searched."""
+    from hexnet.errors import did_you_mean
+    from verify.check import property_names
+
+    known = property_names(graph)
+    for name in wanted:
+        if name not in known:
+            hint = did_you_mean(name, known)
+            raise _UsageExit(f"unknown property {name!r}" + (f"; {hint}" if hint else "")
+                             + " ('--list-properties' names them)")
+
+
+class _Signalled(BaseException):
+    """SIGINT or SIGTERM reached ``hexnet check``: its search processes are stopped on the way out."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _on_signal(signum, frame) -> None:
+    import signal
+
+    for sig in (signal.SIGINT, signal.SIGTERM):  # a second Ctrl-C while stopping never prints a traceback
+        signal.signal(sig, signal.SIG_IGN)
+    raise _Signalled(signum)
+
+
 def cmd_check(args) -> int:
+    """``hexnet check``; SIGINT and SIGTERM stop the search's processes and exit 130 or 143."""
+    import signal
+
+    before = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        code = _cmd_check(args)
+    except _Signalled:
+        raise  # the handlers stay ignored: the process is on its way out
+    except BaseException:
+        for sig, handler in before.items():
+            signal.signal(sig, handler)
+        raise
+    for sig, handler in before.items():
+        signal.signal(sig, handler)
+    return code
+
+
+def _cmd_check(args) -> int:
     import json
 
     graph = _load_for_check(args.path)
@@ -601,6 +672,7 @@ def cmd_check(args) -> int:
         return EXIT_OK
     try:
         options = _check_options(args)
+        _check_property_names(graph, options.properties)
         if args.backend == "spin":
             from verify.spin import check_spin
 
@@ -666,7 +738,7 @@ def cmd_replay(args) -> int:
     if not spec_path:
         print(f"{args.trace}: names no spec; give --spec PATH", file=sys.stderr)
         return EXIT_INPUT
-    graph = _load_for_check(spec_path)
+    graph = _load_for_check(spec_path, "replay")
     if graph is None:
         return EXIT_INPUT
     from hexnet.semantics import Mode
@@ -741,12 +813,18 @@ def _replay_world(args, model, cex, violated: list[str]) -> int | None:
 
 
 def cmd_export(args) -> int:
-    graph = _load_for_check(args.path)
+    graph = _load_for_check(args.path, "export")
     if graph is None:
         return EXIT_INPUT
+    from hexnet.errors import UsageError
     from verify.promela import export_promela
 
-    _emit(export_promela(graph), args.output)
+    try:
+        text = export_promela(graph)
+    except UsageError as exc:  # what the export does not cover (too many legs, say): said, never exit 4
+        print(f"hexnet export: {args.path}: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    _emit(text, args.output)
     return EXIT_OK
 
 
@@ -765,6 +843,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("hexnet: interrupted", file=sys.stderr)
         return 130
+    except _Signalled as exc:  # hexnet check: its search processes are stopped already
+        import signal
+
+        print(f"hexnet: {'interrupted' if exc.signum == signal.SIGINT else 'terminated'}", file=sys.stderr)
+        return 128 + exc.signum
     except BrokenPipeError:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())

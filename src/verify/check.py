@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 import time
 from dataclasses import dataclass, field
 from typing import Sequence
 
-from hexnet.errors import UsageError
+from hexnet.errors import UsageError, did_you_mean
 from hexnet.geometry import envelope_margin
 from hexnet.graph import NetGraph
 from hexnet.processes import alongside
@@ -19,7 +18,7 @@ from hexnet.vocabulary import FREE_GAIT, Phase
 from verify.counterexample import Counterexample, build
 from verify.liveness import fair_lasso
 from verify.model import Environment, Model
-from verify.search import Budget, Exploration, explore
+from verify.search import Allowance, Budget, BudgetSpent, Exploration, explore
 
 __all__ = ["Options", "PropertyResult", "Verdict", "check", "overall", "property_names", "BUILTIN_PROPERTIES"]
 
@@ -132,11 +131,23 @@ def _path(model: Model, ex: Exploration, state: int, extra: int = -1) -> list[Ev
 
 
 def check(graph: NetGraph, options: Options = Options()) -> Verdict:
-    """Check ``graph``'s properties; safety and deadlock in one breadth-first search."""
+    """Check ``graph``'s properties; safety and deadlock in one breadth-first search.
+
+    The budget's time and memory cover the whole check: building the model (symmetry detection) and
+    the reports after the search (liveness, gait cycles, stability) as well as the search itself.
+    """
+    import tracemalloc
+
+    tracing = options.budget.max_memory is not None and not tracemalloc.is_tracing()
+    if tracing:
+        tracemalloc.start()
     try:
         return _check(graph, options)
     except MemoryError:
         pass  # leaving this block frees the frames the error held (the model, the search), so a
+    finally:
+        if tracing:
+            tracemalloc.stop()
     raise MemoryError("the checker ran out of memory")  # fresh error can still be reported
 
 
@@ -155,9 +166,9 @@ def selected_gaits(graph: NetGraph, requested: Sequence[str] = ()) -> tuple[str 
         return tuple(known)
     for name in requested:
         if name not in known:
-            close = difflib.get_close_matches(name, known, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise UsageError(f"unknown gait {name!r}{hint}; this spec has: {', '.join(known)}")
+            hint = did_you_mean(name, known)
+            raise UsageError(f"unknown gait {name!r}" + (f" ({hint})" if hint else "")
+                             + f"; this spec has: {', '.join(known)}")
     return tuple(dict.fromkeys(requested))
 
 
@@ -173,13 +184,14 @@ class _GaitRun:
 
 
 def _check(graph: NetGraph, options: Options) -> Verdict:
+    allowance = Allowance(options.budget)
     known = property_names(graph)
     wanted = list(options.properties) or list(known)
     unknown = [p for p in wanted if p not in known]
     if unknown:
-        close = difflib.get_close_matches(unknown[0], list(known), n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise UsageError(f"unknown property {unknown[0]!r}{hint}; known: {', '.join(sorted(known))}")
+        hint = did_you_mean(unknown[0], known)
+        raise UsageError(f"unknown property {unknown[0]!r}" + (f" ({hint})" if hint else "")
+                         + f"; known: {', '.join(sorted(known))}")
     gaits = selected_gaits(graph, options.gaits)
     notes: list[str] = []
     if "gait-switching" in wanted and len(gaits) < 2:
@@ -195,20 +207,25 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
             raise UsageError("gait-cycles needs a declared gait among the searched ones")
         wanted.remove("gait-cycles")
         notes.append("gait-cycles not checked: no declared gait is searched")
-    t0 = time.perf_counter()
+    t0 = allowance.t0
     # The gait-switching search is independent of the others: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options, gaits) if "gait-switching" in wanted else None
     runs: list[_GaitRun] = []
-    for gait in gaits:
-        budget = options.budget
-        if budget.timeout is not None:  # --timeout bounds the whole check, not each gait's search
-            budget = dataclasses.replace(budget, timeout=max(budget.timeout - (time.perf_counter() - t0), 1e-3))
-        runs.append(_search_gait(graph, dataclasses.replace(options, budget=budget), gait, wanted, known))
+    for gait in gaits:  # --timeout and --max-memory bound the whole check: each search gets what is left
+        try:
+            runs.append(_search_gait(graph, options, gait, wanted, known, allowance))
+        except BudgetSpent as spent:
+            if not runs:
+                if switching is not None:
+                    switching()  # under the same budget: it ends as soon
+                return _unbuilt(graph, options, wanted, known, spent, time.perf_counter() - t0)
+            notes.append(f"the budget ran out ({spent.reason}) while {spent.phase}, before the {gait} gait's search")
+            break
         if options.first_violation and any(r.holds is False for r in runs[-1].results.values()):
             break  # --first-violation: the gaits not searched leave the other properties undecided
     skipped = [g for g in gaits if g not in {r.gait for r in runs}]
     if skipped:
-        notes.append(f"--first-violation: the {', '.join(map(str, skipped))} gait(s) were not searched")
+        notes.append(f"the {', '.join(map(str, skipped))} gait(s) were not searched")
     results: list[PropertyResult] = []
     for name in wanted:
         if name == "gait-switching":
@@ -254,24 +271,36 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
     extra = {"gaits_searched": [g for g in gaits if g is not None],
              "assumed": {"max_delay": model.max_delay, "environment": model.environment.name(),
                          "fairness": "weak" if liveness else None}}
-    stab = min((stability(r.model, r.ex) for r in runs),
+    stab = min((stability(r.model, r.ex, allowance) for r in runs),
                key=lambda st: math.inf if st["min_margin_m"] is None else st["min_margin_m"])
     return Verdict(verdict, results, sum(ex.states for ex in exs), sum(ex.transitions for ex in exs),
                    max(ex.depth for ex in exs), options.mode.value, model.max_delay, "native", assumptions, stab,
                    coverage, time.perf_counter() - t0, extra, sum(ex.seconds for ex in exs))
 
 
+def _unbuilt(graph: NetGraph, options: Options, wanted: list[str], known: dict[str, str], spent: BudgetSpent,
+             seconds: float) -> Verdict:
+    """The report of a check whose budget ran out before the search began: nothing decided, and where it stopped."""
+    delay = graph.spec.messages.max_delay if options.max_delay == "spec" else options.max_delay
+    results = [PropertyResult(name, None, known[name]) for name in wanted]
+    coverage = {"complete": False, "stopped_by": spent.reason, "stopped_while": spent.phase, "frontier": 0,
+                "reduced": options.reduce}
+    return Verdict("inconclusive", results, 0, 0, 0, options.mode.value,
+                   None if options.mode is Mode.SYNC else delay,  # type: ignore[arg-type]
+                   "native", [], {}, coverage, seconds)
+
+
 def _search_gait(graph: NetGraph, options: Options, gait: str | None, wanted: list[str],
-                 known: dict[str, str]) -> _GaitRun:
+                 known: dict[str, str], allowance: Allowance) -> _GaitRun:
     """Search ``graph`` started in ``gait`` (no switch) with the full environment; the properties it decides."""
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
-                  gait=gait, reduce=options.reduce)
+                  gait=gait, reduce=options.reduce, allowance=allowance)
     liveness = "every-leg-recovers" in wanted
     movers = model.sem.movers if "bump-response" in wanted else ()
     groups = model.sem.gait_groups.get(gait) if gait is not None else None
     order = "gait-cycles" in wanted and bool(groups)
     seen: set = set()
-    ex = explore(model, options.budget, keep_graph=liveness, response_movers=movers,
+    ex = explore(model, allowance.for_search(), keep_graph=liveness, response_movers=movers,
                  stop_on_finding=options.first_violation,
                  advance_check=_order_check(model, gait, groups, seen) if order else None)
     run = _GaitRun(gait, model, ex, {}, seen)
@@ -287,7 +316,7 @@ def _search_gait(graph: NetGraph, options: Options, gait: str | None, wanted: li
         else:
             run.results[name] = PropertyResult(name, True if done else None, known[name])
     if liveness:
-        run.results["every-leg-recovers"] = _liveness(model, ex, known["every-leg-recovers"]) if done else \
+        run.results["every-leg-recovers"] = _liveness(model, ex, known["every-leg-recovers"], allowance) if done else \
             PropertyResult("every-leg-recovers", None, known["every-leg-recovers"])
     if order:
         run.results["gait-cycles"] = _gait_order(model, ex, gait, groups, seen, known["gait-cycles"], done)
@@ -365,10 +394,12 @@ def _bytes_per_state(ex: Exploration) -> int | None:
     return int(ex.peak_bytes / ex.states)
 
 
-def _liveness(model: Model, ex: Exploration, doc: str) -> PropertyResult:
+def _liveness(model: Model, ex: Exploration, doc: str, allowance: Allowance | None = None) -> PropertyResult:
     if not ex.complete:
         return PropertyResult("every-leg-recovers", None, doc)
     for leg in range(model.sem.legs):
+        if allowance is not None and allowance.spent():
+            return PropertyResult("every-leg-recovers", None, doc)  # the budget ran out between two legs
         lasso = fair_lasso(ex, leg)
         if lasso is not None:
             stem, loop = lasso
@@ -407,9 +438,13 @@ def _index_of(model: Model, ex: Exploration, state) -> int:
 
 def _gait_switching(graph: NetGraph, options: Options, gaits: Sequence[str]) -> PropertyResult:
     """Every safety property with raise_legs switched among ``gaits`` at any step, in the full environment."""
-    model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
-                  gaits=list(gaits), reduce=options.reduce)
-    ex = explore(model, options.budget, stop_on_finding=True)
+    allowance = Allowance(options.budget)  # started with the main search: its own count from (about) the same time
+    try:
+        model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
+                      gaits=list(gaits), reduce=options.reduce, allowance=allowance)
+    except BudgetSpent:
+        return PropertyResult("gait-switching", None, "")
+    ex = explore(model, allowance.for_search(), stop_on_finding=True)
     bad = [f for f in ex.findings.values() if f.prop != "bump-response"]
     if bad:
         f = bad[0]
@@ -418,7 +453,7 @@ def _gait_switching(graph: NetGraph, options: Options, gaits: Sequence[str]) -> 
     return PropertyResult("gait-switching", True if ex.complete else None, "")
 
 
-def stability(model: Model, ex: Exploration) -> dict:
+def stability(model: Model, ex: Exploration, allowance: Allowance | None = None) -> dict:
     """Minimum CoG margin over reachable support sets, and the largest stride adjacency alone keeps stable."""
     geo = model.inv.geometry
     out: dict = {"min_margin_m": None, "min_margin_support": None, "required_margin_m": geo.min_margin}
@@ -428,16 +463,30 @@ def stability(model: Model, ex: Exploration) -> dict:
         out["min_margin_m"] = round(m, 6) if math.isfinite(m) else None
         out["min_margin_support"] = list(support)
         out["supports_reached"] = len(ex.supports)
-    out["largest_stable_stride_m"] = largest_stable_stride(model)
+    try:
+        out["largest_stable_stride_m"] = largest_stable_stride(model, allowance=allowance)
+    except _TooMany as why:
+        out["largest_stable_stride_m"] = None
+        out["largest_stable_stride_not_computed"] = str(why)
     out["stride_m"] = geo.stride
     return out
 
 
-def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
+MAX_SUPPORT_SETS = 1 << 16
+"""The most support sets :func:`largest_stable_stride` enumerates (a 64-leg ladder has ~10**12)."""
+
+
+class _TooMany(Exception):
+    pass
+
+
+def _adjacency_supports(model: Model, limit: int | None = None, allowance: Allowance | None = None
+                        ) -> list[tuple[int, ...]]:
     """Every support set the adjacency rule alone allows: the free legs pairwise non-adjacent.
 
     The free sets are the independent sets of the adjacency graph, built leg by leg: as many
-    as there are (n + 1 for n mutually adjacent legs), not one try per subset of 2**n.
+    as there are (n + 1 for n mutually adjacent legs), not one try per subset of 2**n. More than
+    ``limit`` of them, or the ``allowance`` spent, raise :class:`_TooMany` (with the reason).
     """
     legs = model.sem.legs
     adj = [frozenset(model.sem._adjacent[i]) for i in range(legs)]
@@ -445,6 +494,10 @@ def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
 
     def extend(start: int, free: frozenset[int]) -> None:
         out.append(tuple(i for i in range(legs) if i not in free))
+        if limit is not None and len(out) > limit:
+            raise _TooMany(f"the adjacency rule allows more than {limit:,} support sets")
+        if allowance is not None and len(out) % 1024 == 0 and allowance.spent():
+            raise _TooMany(f"stopped by {allowance.spent()} after {len(out):,} support sets")
         for i in range(start, legs):
             if not adj[i] & free:
                 extend(i + 1, free | {i})
@@ -453,12 +506,20 @@ def _adjacency_supports(model: Model) -> list[tuple[int, ...]]:
     return out
 
 
-def largest_stable_stride(model: Model, resolution: float = 0.001) -> float | None:
-    """The largest stride for which every support set the adjacency rule allows keeps min_margin."""
+def largest_stable_stride(model: Model, resolution: float = 0.001, *, allowance: Allowance | None = None
+                          ) -> float | None:
+    """The largest stride for which every support set the adjacency rule allows keeps min_margin.
+
+    Raises :class:`_TooMany` past :data:`MAX_SUPPORT_SETS` support sets or when ``allowance`` is spent.
+    """
     geo = model.inv.geometry
-    supports = _adjacency_supports(model)
+    supports = _adjacency_supports(model, MAX_SUPPORT_SETS, allowance)
 
     def ok(stride: float) -> bool:
+        if allowance is not None:
+            reason = allowance.spent()
+            if reason:
+                raise _TooMany(f"stopped by {reason}")
         g = dataclasses.replace(geo, stride=stride)
         return all(envelope_margin(g, s)[0] >= geo.min_margin for s in supports)
 
