@@ -290,6 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("format", choices=["promela"], help="the model language")
     export.add_argument("path", help="the spec file")
     export.add_argument("-o", "--output", help="output file (default: stdout)")
+    export.add_argument("--max-delay", default=None, metavar="K",
+                        help="world events a message in flight may be overtaken by: a number, or 'unbounded' "
+                             "(default: the spec's messages.max_delay), as for check")
     export.set_defaults(func=cmd_export)
 
     from hexnet.testing.fuzzcmd import add_parser as add_fuzz  # light: the campaign loads when it runs
@@ -545,14 +548,7 @@ def _check_options(args):
     from verify.check import Options
     from verify.search import Budget
 
-    delay: object = "spec"
-    if args.max_delay is not None:
-        if args.max_delay == "unbounded":
-            delay = None
-        elif args.max_delay.isdigit():
-            delay = int(args.max_delay)
-        else:
-            raise _UsageExit(f"--max-delay must be a number or 'unbounded', not {args.max_delay!r}")
+    delay = _max_delay(args.max_delay)
     words = {w.strip() for w in args.environment.split(",") if w.strip()}
     bad = words - {"bump", "slip", "crumble", "none", "unguarded"}
     if bad:
@@ -567,6 +563,17 @@ def _check_options(args):
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
     return Options(Mode(args.mode), tuple(args.property), budget, env, delay,
                    first_violation=args.first_violation, reduce=not args.no_reduce)
+
+
+def _max_delay(value: str | None) -> object:
+    """``--max-delay``: "spec" (not given), None (unbounded) or a non-negative int."""
+    if value is None:
+        return "spec"
+    if value == "unbounded":
+        return None
+    if value.isdigit():
+        return int(value)
+    raise _UsageExit(f"--max-delay must be a number or 'unbounded', not {value!r}")
 
 
 def _environment(words: set[str]):
@@ -738,9 +745,16 @@ def cmd_export(args) -> int:
     graph = _load_for_check(args.path)
     if graph is None:
         return EXIT_INPUT
+    from hexnet.errors import UsageError
+    from verify.check import Options
     from verify.promela import export_promela
 
-    _emit(export_promela(graph), args.output)
+    try:
+        text = export_promela(graph, Options(max_delay=_max_delay(args.max_delay)))
+    except (_UsageExit, UsageError) as exc:
+        print(f"hexnet export: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    _emit(text, args.output)
     return EXIT_OK
 
 

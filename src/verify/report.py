@@ -11,10 +11,17 @@ _MARK = {True: "holds", False: "VIOLATED", None: "not decided"}
 
 def format_verdict(v: Verdict, path: str) -> str:
     width = max(len(p.name) for p in v.properties) if v.properties else 10
-    lines = [f"{path}: {v.verdict}  ({v.mode}, max_delay {'unbounded' if v.max_delay is None else v.max_delay}, "
+    # a property the backend does not decide at all (SPIN: outside the export), as opposed to a spent budget
+    unchecked = [p for p in v.properties if getattr(p, "reason", None) is not None and p.holds is None]
+    said = (f"; {v.backend.upper() if v.backend == 'spin' else v.backend} did not check "
+            + ", ".join(p.name for p in unchecked)) if unchecked else ""
+    lines = [f"{path}: {v.verdict}{said}  ({v.mode}, max_delay {'unbounded' if v.max_delay is None else v.max_delay}, "
              f"{v.backend}; {v.states} states, {v.transitions} transitions, depth {v.depth})"]
     for p in v.properties:
-        lines.append(f"  {p.name:<{width}}  {_MARK[p.holds]}")
+        if p in unchecked:
+            lines.append(f"  {p.name:<{width}}  not checked: {p.reason}")  # type: ignore[attr-defined]
+        else:
+            lines.append(f"  {p.name:<{width}}  {_MARK[p.holds]}")
     st = v.stability
     if st.get("min_margin_m") is not None:
         lines.append(f"  stability: minimum CoG margin {st['min_margin_m']:.3f} m with legs "

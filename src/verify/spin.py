@@ -38,11 +38,22 @@ from dataclasses import dataclass, field
 
 from hexnet.errors import SemanticsError, UsageError
 from hexnet.graph import NetGraph
-from verify.check import BUILTIN_PROPERTIES, Options, PropertyResult, Verdict, overall
+from verify.check import Options, PropertyResult, Verdict, overall, property_names
 from verify.counterexample import build
 from verify.promela import PromelaModel, parse_trail, translate
 
-__all__ = ["check_spin", "SpinVerdict", "SPIN_FLAGS", "GCC_FLAGS", "PAN_FLAGS"]
+__all__ = ["check_spin", "SpinVerdict", "NotChecked", "NOT_CHECKED", "SPIN_FLAGS", "GCC_FLAGS", "PAN_FLAGS"]
+
+NOT_CHECKED = {
+    "bump-response": "the bounded response to a bump is not in the Promela export",
+    "every-leg-recovers": "liveness under the native checker's fairness (weak fairness per event class, the "
+                          "environment finitely often between two gait steps) is not in the Promela export: "
+                          "pan -f's weak fairness is per process, and the model is one process",
+    "gait-cycles": "the gait order property is not in the Promela export",
+    "gait-switching": "gait switching (the operator's set_gait events) is not in the Promela export",
+}
+"""Why SPIN does not decide these: each is reported as not checked (``holds`` None), never as holding."""
+_LATE = ("every-leg-recovers", "gait-cycles", "gait-switching")  # verify.check reports these last, in this order
 
 SPIN_FLAGS = ("-a", "-o2")
 """Generate pan.c; ``-o2``: keep write-only variables in the state vector (SPIN hides them by default, which
@@ -67,6 +78,20 @@ class _Timeout(Exception):
     pass
 
 
+class _Nothing(Exception):
+    """No property SPIN decides was asked for."""
+
+
+@dataclass(frozen=True)
+class NotChecked(PropertyResult):
+    """A property SPIN does not decide: ``holds`` is None (never True), and ``reason`` says why."""
+
+    reason: str = ""
+
+    def to_json(self) -> dict:
+        return {**super().to_json(), "not_checked": True, "reason": self.reason}
+
+
 def _run(cmd: list[str], cwd: str, deadline: float | None) -> subprocess.CompletedProcess:
     timeout = None if deadline is None else max(0.01, deadline - time.perf_counter())
     try:
@@ -85,10 +110,15 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     if spin is None or gcc is None:
         raise UsageError("--backend spin needs Debian's spin and gcc: apt-get install spin")
     t0 = time.perf_counter()
-    pm = translate(graph, options)  # refuses unknown properties and those outside the export
-    # verify.check.property_names, from the export's model (building another Model would search automorphisms)
-    known = {i.name: (i.doc or "") for i in pm.model.inv.declared}
-    known.update(BUILTIN_PROPERTIES)
+    known = property_names(graph)
+    wanted = list(options.properties) or list(known)
+    unknown = [p for p in wanted if p not in known]
+    if unknown:
+        raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
+    # the native checker's order: as asked (or declared), liveness and the gait properties last
+    order = [p for p in wanted if p not in _LATE] + [p for p in _LATE if p in wanted]
+    decided = tuple(p for p in order if p not in NOT_CHECKED)
+    pm = translate(graph, dataclasses.replace(options, properties=decided or ("no-deadlock",)))
     phases = {"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "search_cpu_s": 0.0,
               "replay_s": 0.0, "shortest_s": 0.0}
     budget = options.budget
@@ -108,6 +138,8 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     complete, stopped_by = True, None
     with tempfile.TemporaryDirectory(prefix="hexnet-spin-") as tmp:
         try:
+            if not decided:  # nothing SPIN decides was asked for: do not run it
+                raise _Nothing
             with open(os.path.join(tmp, "model.pml"), "w", encoding="utf-8") as fh:
                 fh.write(pm.text)
             t = time.perf_counter()
@@ -163,8 +195,13 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
             phases["shortest_s"] = time.perf_counter() - t
         except _Timeout:
             complete, stopped_by = False, "timeout"
-    results = []
-    for name in pm.properties:
+        except _Nothing:
+            pass
+    results: list[PropertyResult] = []
+    for name in order:
+        if name in NOT_CHECKED:
+            results.append(NotChecked(name, None, known[name], reason=NOT_CHECKED[name]))
+            continue
         f = findings.get(name)
         if f is None:
             results.append(PropertyResult(name, True if complete else None, known[name]))
@@ -182,7 +219,7 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
                 "bytes_per_state": stats.get("vector")}
     extra: dict = {"spin": {"spin_flags": list(SPIN_FLAGS), "gcc_flags": gcc_flags, "pan_flags": pan_flags,
-                            "not_covered": [] if options.properties else [p for p in known if p not in pm.properties]}}
+                            "not_checked": {p: NOT_CHECKED[p] for p in order if p in NOT_CHECKED}}}
     if not_shortest:
         extra["spin"]["not_shortest"] = not_shortest
     if disagreements:
@@ -244,6 +281,7 @@ def _assumptions(model) -> list[str]:
     out = list(model.environment.assumptions())
     out.append("messages in flight may be overtaken by " + (
         "any number of world events (unbounded delay)" if model.max_delay is None else
+        f"at most {model.max_delay} world events" if model.max_delay else
         "no world event: the network settles between world events, its deliveries in every order"))
     return out
 

@@ -110,9 +110,11 @@ CONFIGS = {"max_delay 0": (0, Environment(), True), "max_delay 0, no bumps or sl
            "max_delay 0, no slips": (0, Environment(slips=False), True),
            "max_delay 0, unguarded slips": (0, Environment(guarded_slips=False), True),
            "max_delay 0, unreduced (no slicing)": (0, Environment(), False),
+           "max_delay 1": (1, Environment(), True), "max_delay 2": (2, Environment(), True),
            "unbounded delay, no bumps or slips": (None, QUIET, True)}
 """(max_delay, environment, reduce): unbounded delay only without bumps and slips, whose interleavings
-with messages in flight make even 2-leg networks exceed 10**5 states."""
+with messages in flight make even 2-leg networks exceed 10**5 states. At max_delay 1 and 2 the states carry
+each message's age (Promela's ``qa``), and SPIN's count is still the native one plus its start state."""
 LIMIT = 5_000  # states: larger random networks are drawn again
 
 
@@ -122,8 +124,8 @@ LIMIT = 5_000  # states: larger random networks are drawn again
 @given(data=st.data())
 def test_backends_agree_on_random_small_networks(config, data):
     """Random networks of 2 to 8 legs, bounded past 3 (``small_spec_documents``; every pair of legs adjacent
-    where footholds give way): delivery bounded (max_delay 0) or not, four environments, sliced or not;
-    6 configurations x 4 networks (x 51 under HEXNET_SOAK), each compared complete."""
+    where footholds give way): delivery bounded (max_delay 0, 1, 2) or not, four environments, sliced or not;
+    8 configurations x 3 networks (x 38 under HEXNET_SOAK), each compared complete."""
     delay, environment, reduce = CONFIGS[config]
     doc = data.draw(small_spec_documents(2, 8, slips=environment.slips), label="spec")
     graph = hexnet.compile(hexnet.loads(to_yaml(doc), "<random>"))

@@ -51,11 +51,21 @@ def test_export_refuses_what_it_does_not_cover():
     g = graph("spec/hexapod.yaml")
     with pytest.raises(UsageError, match="async mode"):
         export_promela(g, Options(mode=Mode.SYNC))
-    with pytest.raises(UsageError, match="max_delay 0 or unbounded"):
-        export_promela(g, Options(max_delay=1))
-    with pytest.raises(UsageError, match="bump-response"):
-        export_promela(g, Options(properties=("bump-response",)))
-    assert "unbounded" in export_promela(g, Options(max_delay=None))
+    with pytest.raises(UsageError, match="gait-cycles"):
+        export_promela(g, Options(properties=("gait-cycles",)))
+
+
+@pytest.mark.parametrize("delay", [0, 1, 2, None])
+def test_export_covers_every_delay_bound(delay):
+    """max_delay k > 0: each message in flight carries its age (qa), a world event waits while one has aged k."""
+    text = export_promela(graph("spec/hexapod.yaml"), Options(max_delay=delay))
+    if delay is None:
+        assert "max_delay unbounded" in text and "qa[" not in text and "QUIET &&" not in text
+    elif delay == 0:
+        assert "max_delay 0:" in text and "QUIET && " in text and "qa[" not in text
+    else:
+        assert f"max_delay {delay}:" in text and f"#define MAXD {delay}" in text
+        assert "!AGED && " in text and "age()" in text and "byte qa[" in text
 
 
 def test_properties_select_the_assertions():
@@ -142,3 +152,17 @@ def test_spin_reports_export_compile_and_search_time():
     assert timing["compile_s"] > 0 and timing["search_s"] > 0 and timing["replay_s"] > 0
     assert v.extra["spin"]["spin_flags"] == ["-a", "-o2"] and "-O0" in v.extra["spin"]["gcc_flags"]
     assert_replays(Model(graph("tests/specs/mutants/no_support.yaml"), symmetry=False), v.properties[0])
+
+
+@needs_spin
+def test_spin_compiles_and_searches_the_max_delay_1_export(tmp_path):
+    """spin -a accepts the max_delay 1 model of the hexapod, gcc compiles pan, and pan runs a short search."""
+    import subprocess
+
+    (tmp_path / "model.pml").write_text(export_promela(graph("spec/hexapod.yaml"), Options(max_delay=1)))
+    for cmd in (["spin", "-a", "-o2", "model.pml"], ["gcc", "-O0", "-w", "-DSAFETY", "-DNOREDUCE", "-o", "pan", "pan.c"]):
+        r = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, check=False)
+        assert r.returncode == 0, r.stdout + r.stderr
+    r = subprocess.run(["./pan", "-m40", "-E", "-n", "-c1"], cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert "states, stored" in r.stdout, r.stdout + r.stderr
+    assert "syntax error" not in r.stdout + r.stderr
