@@ -5,15 +5,22 @@ explores (async delivery, the same slicing, environment assumptions and
 ``max_delay``), written from the compiled :class:`~hexnet.graph.NetGraph`, so
 SPIN's verdicts can cross-check the native checker's.
 
-Covered: async mode with ``max_delay`` 0 (world events only while no relevant
-message is in flight) or unbounded; bumps and (guarded or unguarded) slips;
-the spec's gait or the free gait, without gait switching; reduced (sliced) or
-unreduced (``Options.reduce``) links; the safety properties: every compiled
-invariant instance, ``bounded-fifo`` and ``no-deadlock``, each an assertion.
-Not covered, and refused with a :class:`~hexnet.errors.UsageError` when asked
-for: sync mode, ``max_delay`` above 0, ``bump-response``,
-``every-leg-recovers``, ``gait-cycles`` and ``gait-switching``. SPIN does no
-symmetry reduction: it explores the native model without it.
+Covered: async mode at any ``max_delay``: 0 (world events only while no
+relevant message is in flight), k > 0 (every message in flight carries its age,
+``qa``: the percepts that overtook it; a percept waits while some message has
+aged k, and ages every message in flight) or unbounded; bumps and (guarded or
+unguarded) slips; the spec's gait or the free gait, without gait switching;
+reduced (sliced) or unreduced (``Options.reduce``) links; the safety properties:
+every compiled invariant instance, ``bounded-fifo`` and ``no-deadlock``, each an
+assertion; and ``bump-response``, the native definition (after a bump that finds
+move_body active, *some* schedule of at most ``messages.response_bound``
+deliveries inactivates it): an existential over schedules, which no LTL formula
+over one run states, so ``probe()`` searches those schedules depth first over
+saved copies of the state (hidden, outside the state vector) and the result is
+asserted. Not covered, and refused with a :class:`~hexnet.errors.UsageError`
+when asked for: sync mode, ``every-leg-recovers``, ``gait-cycles`` and
+``gait-switching`` (``check --backend spin`` reports these "not checked"). SPIN
+does no symmetry reduction: it explores the native model without it.
 
 Shape: one ``init`` process; a ``d_step`` sets the start state, which is the
 native checker's (``Model.initial``: ``hexnet.semantics``' quiescent start,
@@ -55,8 +62,8 @@ from verify.model import Model
 __all__ = ["export_promela", "PromelaModel", "translate", "parse_trail", "COVERED_BUILTINS", "UNCOVERED",
            "DEADLOCK_TEXT", "DEADLOCK_DETAIL"]
 
-COVERED_BUILTINS = ("no-deadlock", "bounded-fifo")
-UNCOVERED = ("bump-response", "every-leg-recovers", "gait-cycles", "gait-switching")
+COVERED_BUILTINS = ("no-deadlock", "bounded-fifo", "bump-response")
+UNCOVERED = ("every-leg-recovers", "gait-cycles", "gait-switching")
 DEADLOCK_TEXT = "some step of the network or the robot is always possible"  # as verify.search words it
 DEADLOCK_DETAIL = "nothing can happen but a bump or a slip: the network and the robot are stuck"
 
@@ -121,9 +128,9 @@ class _Writer:
         known = inv_names + list(COVERED_BUILTINS)
         bad = [p for p in wanted if p in UNCOVERED]
         if bad:
-            raise UsageError(f"the Promela export does not cover {bad[0]!r} (liveness, bump-response and gait "
-                             "properties need the native backend); it covers the invariants, bounded-fifo and "
-                             "no-deadlock")
+            raise UsageError(f"the Promela export does not cover {bad[0]!r} (liveness and the gait properties "
+                             "need the native backend); it covers the invariants, bounded-fifo, no-deadlock and "
+                             "bump-response")
         unknown = [p for p in wanted if p not in known]
         if unknown:
             raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known + list(UNCOVERED)))}")
@@ -382,6 +389,15 @@ class _Writer:
         if "no-deadlock" in self.props:
             deadlock_assert = len(self.asserts)
             self.asserts.append(("no-deadlock", DEADLOCK_TEXT, DEADLOCK_DETAIL))
+        self.response = "bump-response" in self.props and bool(self.movers)
+        if self.response:  # no move_body: nothing to inhibit, the property holds (as natively)
+            bound = m.response_bound
+            self.asserts.append(("bump-response", f"after a bump, move_body is inhibited within {bound} network steps",
+                                 f"no schedule of {bound} deliveries stops move_body"))
+            w("hidden byte bumped;  /* the event just taken was a bump */")
+            w("hidden byte responded;  /* probe(): some schedule of response_bound deliveries stops move_body */")
+            w("hidden byte povf, pi;")
+            w("hidden byte " + ", ".join(f"pt{l}" for l in range(1, bound + 1)) + ";" if bound else "")
         self.flag = {name: i for i, name in enumerate(dict.fromkeys(a[0] for a in self.asserts))}
         if self.asserts:
             w(f"hidden byte reported[{len(self.flag)}];  /* per property: " + ", ".join(self.flag) + " */")
@@ -431,6 +447,8 @@ class _Writer:
             w("}")
             w("")
         self._settle(w)
+        if self.response:
+            self._probe(w)
         self._check(w, fifo_assert, deadlock_assert)
         self._init(w)
         text = "\n".join(out) + "\n"
@@ -492,6 +510,69 @@ class _Writer:
         w("}")
         w("")
 
+    def _state_arrays(self) -> list[tuple[str, str, int]]:
+        """(type, name, size) of every array a delivery and settle() may change."""
+        n, CAP = max(len(self.tracked), 1), self.cap
+        nr, nm, nl = (max(len(x), 1) for x in (self.raisers, self.movers, self.lowerers))
+        out = [("bool", "reg", n), ("bool", "out", n), ("bool", "qv", n * CAP), ("byte", "qn", n)]
+        if self.aging:
+            out.append(("byte", "qa", n * CAP))
+        out += [(self.mask_t, "rl_grp", nr), (self.mask_t, "rl_prev", nr), ("byte", "rl_stage", nr),
+                ("bool", "rl_armed", nr), ("bool", "mb_moved", nm), ("bool", "ll_has", nl), (self.mask_t, "ll_low", nl)]
+        return out
+
+    def _probe(self, w) -> None:
+        """``probe()``: ``responded`` = some schedule of at most ``response_bound`` deliveries (each with its
+        settle()) leaves every move_body inactive, searched depth first over saved copies of the state and
+        restored after: the native ``verify.search._bump_response``, which searches the same schedules."""
+        bound, NT = self.m.response_bound, len(self.tracked)
+        arrays = self._state_arrays()
+        w("#define MOVING (" + " || ".join(self.act(k) for k in self.movers) + ")")
+        for level in range(bound):
+            for typ, name, size in arrays:
+                w(f"hidden {'byte' if typ == 'bool' else typ} sv{level}_{name}[{size}];")
+            for what, (a, b) in (("save", ("sv{l}_{x}", "{x}")), ("restore", ("{x}", "sv{l}_{x}"))):
+                w(f"inline {what}{level}() {{")
+                for typ, name, size in arrays:
+                    dst, src = a.format(l=level, x=name), b.format(l=level, x=name)
+                    w(f"  pi = 0; do :: pi < {size} -> {dst}[pi] = {src}[pi]; pi++ :: else -> break od;")
+                w("  skip")
+                w("}")
+
+        def level(l: int, pad: str) -> None:
+            v = f"pt{l}"
+            w(f"{pad}save{l - 1}();")
+            w(f"{pad}{v} = 0;")
+            w(f"{pad}do")
+            w(f"{pad}:: {v} < {NT} && !responded ->")
+            w(f"{pad}   if")
+            w(f"{pad}   :: qn[{v}] > 0 ->")
+            w(f"{pad}      deliver({v}); settle();")
+            w(f"{pad}      if")
+            w(f"{pad}      :: !MOVING -> responded = 1")
+            if l < bound:
+                w(f"{pad}      :: else ->")
+                level(l + 1, pad + "         ")
+            else:
+                w(f"{pad}      :: else -> skip")
+            w(f"{pad}      fi;")
+            w(f"{pad}      restore{l - 1}()")
+            w(f"{pad}   :: else -> skip")
+            w(f"{pad}   fi;")
+            w(f"{pad}   {v}++")
+            w(f"{pad}:: else -> break")
+            w(f"{pad}od")
+
+        w("inline probe() {")
+        w("  responded = 0;")
+        w("  povf = ovf;")
+        if bound > 0 and NT:
+            level(1, "  ")
+            w("  ;")
+        w("  ovf = povf")
+        w("}")
+        w("")
+
     def _check(self, w, fifo_assert: int, deadlock_assert: int) -> None:
         w("/* the properties, after every event; each property reports once (the first violation found) */")
         w("inline check() {")
@@ -505,6 +586,15 @@ class _Writer:
                 w(f"  if :: ovf != 0{' && ' + first[:-4] if first else ''} ->{mark}"
                   f" assert(hx[{a}] || REPLAY_ON || ovf == 0) /* bounded-fifo */")
                 w("     :: else -> skip fi;")
+                continue
+            if name == "bump-response":
+                w(f"  /* {a}: bump-response: after a bump while move_body is active, some schedule of at most"
+                  f" {self.m.response_bound} deliveries inactivates it (probe) */")
+                w(f"  if :: {first}bumped && MOVING -> probe();")
+                w(f"        if :: !responded ->{mark} assert(hx[{a}] || REPLAY_ON || responded) /* bump-response */"
+                  " :: else -> skip fi")
+                w("     :: else -> skip fi;")
+                w("  bumped = 0;")
                 continue
             if name == "no-deadlock":
                 # Written out where check() is used, after it: NETEV is too long for an inline's body.
@@ -551,7 +641,8 @@ class _Writer:
                     guard += " && " + self._slip_guard(leg)
                 opts.append(("slip", guard, f"{ph} = LOWERING", True))
             if env_on and env.bumps:
-                opts.append(("bump", f"{up} && {ph} == FREE && !bump[{leg}]", f"bump[{leg}] = 1", True))
+                opts.append(("bump", f"{up} && {ph} == FREE && !bump[{leg}]",
+                             f"bump[{leg}] = 1" + ("; bumped = 1" if self.response else ""), True))
             opts.append(("unbump", f"{up} && bump[{leg}]", f"bump[{leg}] = 0", False))
             for name, guard, body, environmental in opts:
                 out.append(_Option(f"{quiet}{guard}", body + aged, f"percept {name} {leg}", f"percept {name} leg {leg}",

@@ -1,4 +1,9 @@
-"""``check --backend spin``: the same safety check, decided by SPIN on the exported Promela model.
+"""``check --backend spin``: the properties the Promela export covers, decided by SPIN on that model.
+
+Every property the native checker would report is reported, in its order: the invariants,
+``no-deadlock``, ``bounded-fifo`` and ``bump-response`` decided by SPIN; ``every-leg-recovers``,
+``gait-cycles`` and ``gait-switching``, which the export does not cover, as :class:`NotChecked`
+(``holds`` None, with a reason), so the verdict is then at best "inconclusive" (exit 3), never "holds".
 
 The model (:mod:`verify.promela`) is compiled and searched exhaustively (depth
 first; ``spin -o2`` keeps write-only variables and the model is one process, so
@@ -45,7 +50,6 @@ from verify.promela import PromelaModel, parse_trail, translate
 __all__ = ["check_spin", "SpinVerdict", "NotChecked", "NOT_CHECKED", "SPIN_FLAGS", "GCC_FLAGS", "PAN_FLAGS"]
 
 NOT_CHECKED = {
-    "bump-response": "the bounded response to a bump is not in the Promela export",
     "every-leg-recovers": "liveness under the native checker's fairness (weak fairness per event class, the "
                           "environment finitely often between two gait steps) is not in the Promela export: "
                           "pan -f's weak fairness is per process, and the model is one process",
@@ -236,6 +240,8 @@ def _finding(graph: NetGraph, pm: PromelaModel, assertion: int, replayed: str) -
     if prop == "bounded-fifo" and edge is not None:
         link = graph.edge(edge)
         text = f"{link.src} -> {link.dst} never holds more than {pm.model.sem.capacity} messages"
+    if prop == "bump-response" and events:  # the trail ends with the bump: name its leg, as natively
+        text = f"after a bump on leg {events[-1].leg}, " + text.split(", ", 1)[1]
     return events, text, detail
 
 

@@ -6,7 +6,7 @@
  *   - a swinging foot may bump terrain at any time
  *   - a supporting foot may slip or its foothold crumble at any time, one at a time, and only while its neighbours stand and none of them is selected or exhibited free
  * slicing: 55 relevant links kept, 36 sliced away; operator exhibits are constant 1
- * properties: adjacent-never-both-free, free-contact-exclusive, cog-in-support, no-leg-recovered-twice, no-deadlock, bounded-fifo
+ * properties: adjacent-never-both-free, free-contact-exclusive, cog-in-support, no-leg-recovered-twice, no-deadlock, bounded-fifo, bump-response
  * geometry: stable_tab[support bitmask] = CoG margin >= geometry.min_margin over the stride envelope
  * event markers: 'HX <event>' (printf, seen by spin -DREPLAY -t); assertion n reads hx[n] */
 
@@ -87,8 +87,12 @@ hidden byte wnt[47];
 hidden byte ti, tj;
 hidden byte ovf;  /* 1 + the first tracked link whose FIFO was full this event, or 0 */
 hidden byte stable_tab[64];
-hidden byte reported[6];  /* per property: adjacent-never-both-free, free-contact-exclusive, cog-in-support, no-leg-recovered-twice, bounded-fifo, no-deadlock */
-hidden byte hx[22];  /* always 0: names assertion n in pan's report as hx[n] */
+hidden byte bumped;  /* the event just taken was a bump */
+hidden byte responded;  /* probe(): some schedule of response_bound deliveries stops move_body */
+hidden byte povf, pi;
+hidden byte pt1;
+hidden byte reported[7];  /* per property: adjacent-never-both-free, free-contact-exclusive, cog-in-support, no-leg-recovered-twice, bounded-fifo, no-deadlock, bump-response */
+hidden byte hx[23];  /* always 0: names assertion n in pan's report as hx[n] */
 #ifdef REPLAY
 #define REPLAY_ON 1  /* spin -DREPLAY -t: replay a whole trail without stopping at assertions */
 #else
@@ -203,6 +207,70 @@ inline settle() {
   od
 }
 
+#define MOVING (ACT_24)
+hidden byte sv0_reg[47];
+hidden byte sv0_out[47];
+hidden byte sv0_qv[188];
+hidden byte sv0_qn[47];
+hidden byte sv0_rl_grp[1];
+hidden byte sv0_rl_prev[1];
+hidden byte sv0_rl_stage[1];
+hidden byte sv0_rl_armed[1];
+hidden byte sv0_mb_moved[1];
+hidden byte sv0_ll_has[1];
+hidden byte sv0_ll_low[1];
+inline save0() {
+  pi = 0; do :: pi < 47 -> sv0_reg[pi] = reg[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 47 -> sv0_out[pi] = out[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 188 -> sv0_qv[pi] = qv[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 47 -> sv0_qn[pi] = qn[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> sv0_rl_grp[pi] = rl_grp[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> sv0_rl_prev[pi] = rl_prev[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> sv0_rl_stage[pi] = rl_stage[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> sv0_rl_armed[pi] = rl_armed[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> sv0_mb_moved[pi] = mb_moved[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> sv0_ll_has[pi] = ll_has[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> sv0_ll_low[pi] = ll_low[pi]; pi++ :: else -> break od;
+  skip
+}
+inline restore0() {
+  pi = 0; do :: pi < 47 -> reg[pi] = sv0_reg[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 47 -> out[pi] = sv0_out[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 188 -> qv[pi] = sv0_qv[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 47 -> qn[pi] = sv0_qn[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> rl_grp[pi] = sv0_rl_grp[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> rl_prev[pi] = sv0_rl_prev[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> rl_stage[pi] = sv0_rl_stage[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> rl_armed[pi] = sv0_rl_armed[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> mb_moved[pi] = sv0_mb_moved[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> ll_has[pi] = sv0_ll_has[pi]; pi++ :: else -> break od;
+  pi = 0; do :: pi < 1 -> ll_low[pi] = sv0_ll_low[pi]; pi++ :: else -> break od;
+  skip
+}
+inline probe() {
+  responded = 0;
+  povf = ovf;
+  save0();
+  pt1 = 0;
+  do
+  :: pt1 < 47 && !responded ->
+     if
+     :: qn[pt1] > 0 ->
+        deliver(pt1); settle();
+        if
+        :: !MOVING -> responded = 1
+        :: else -> skip
+        fi;
+        restore0()
+     :: else -> skip
+     fi;
+     pt1++
+  :: else -> break
+  od
+  ;
+  ovf = povf
+}
+
 /* the properties, after every event; each property reports once (the first violation found) */
 inline check() {
   /* 0: adjacent-never-both-free: never free(0) and free(1) */
@@ -270,6 +338,11 @@ inline check() {
   if :: ovf != 0 && !reported[4] -> reported[4] = 1; assert(hx[20] || REPLAY_ON || ovf == 0) /* bounded-fifo */
      :: else -> skip fi;
   /* 21: no-deadlock: after check(), see NODEADLOCK */
+  /* 22: bump-response: after a bump while move_body is active, some schedule of at most 1 deliveries inactivates it (probe) */
+  if :: !reported[6] && bumped && MOVING -> probe();
+        if :: !responded -> reported[6] = 1; assert(hx[22] || REPLAY_ON || responded) /* bump-response */ :: else -> skip fi
+     :: else -> skip fi;
+  bumped = 0;
   ovf = 0
 }
 
@@ -365,42 +438,42 @@ init {
      :: d_step { QUIET && (ACT_1) && !(ACT_7) && (phase[0] == LIFTING || phase[0] == FREE) -> phase[0] = LOWERING; printf("HX percept descend 0\n") }  /* percept descend leg 0 */
      :: d_step { QUIET && (ACT_1) && !(ACT_7) && phase[0] == LOWERING -> phase[0] = SUPPORT; bump[0] = 0; printf("HX percept touchdown 0\n") }  /* percept touchdown leg 0 */
      :: d_step { QUIET && phase[0] == SUPPORT && !(ACT_7) && ((phase[0] == SUPPORT || ((((rl_grp[0] >> 0) & 1) == 1))) && (phase[1] == SUPPORT || ((((rl_grp[0] >> 1) & 1) == 1))) && (phase[2] == SUPPORT || ((((rl_grp[0] >> 2) & 1) == 1))) && (phase[3] == SUPPORT || ((((rl_grp[0] >> 3) & 1) == 1))) && (phase[4] == SUPPORT || ((((rl_grp[0] >> 4) & 1) == 1))) && (phase[5] == SUPPORT || ((((rl_grp[0] >> 5) & 1) == 1))) && phase[1] == SUPPORT && !(ACT_8) && !((((rl_grp[0] >> 1) & 1) == 1)) && phase[3] == SUPPORT && !(ACT_10) && !((((rl_grp[0] >> 3) & 1) == 1))) -> phase[0] = LOWERING; printf("HX percept slip 0\n") }  /* percept slip leg 0 (environment) */
-     :: d_step { QUIET && (ACT_7) && phase[0] == FREE && !bump[0] -> bump[0] = 1; printf("HX percept bump 0\n") }  /* percept bump leg 0 (environment) */
+     :: d_step { QUIET && (ACT_7) && phase[0] == FREE && !bump[0] -> bump[0] = 1; bumped = 1; printf("HX percept bump 0\n") }  /* percept bump leg 0 (environment) */
      :: d_step { QUIET && (ACT_7) && bump[0] -> bump[0] = 0; printf("HX percept unbump 0\n") }  /* percept unbump leg 0 */
      :: d_step { QUIET && (ACT_8) && !(ACT_2) && (phase[1] == SUPPORT || phase[1] == LOWERING) -> phase[1] = LIFTING; printf("HX percept lift 1\n") }  /* percept lift leg 1 */
      :: d_step { QUIET && (ACT_8) && !(ACT_2) && phase[1] == LIFTING -> phase[1] = FREE; printf("HX percept clear 1\n") }  /* percept clear leg 1 */
      :: d_step { QUIET && (ACT_2) && !(ACT_8) && (phase[1] == LIFTING || phase[1] == FREE) -> phase[1] = LOWERING; printf("HX percept descend 1\n") }  /* percept descend leg 1 */
      :: d_step { QUIET && (ACT_2) && !(ACT_8) && phase[1] == LOWERING -> phase[1] = SUPPORT; bump[1] = 0; printf("HX percept touchdown 1\n") }  /* percept touchdown leg 1 */
      :: d_step { QUIET && phase[1] == SUPPORT && !(ACT_8) && ((phase[0] == SUPPORT || ((((rl_grp[0] >> 0) & 1) == 1))) && (phase[1] == SUPPORT || ((((rl_grp[0] >> 1) & 1) == 1))) && (phase[2] == SUPPORT || ((((rl_grp[0] >> 2) & 1) == 1))) && (phase[3] == SUPPORT || ((((rl_grp[0] >> 3) & 1) == 1))) && (phase[4] == SUPPORT || ((((rl_grp[0] >> 4) & 1) == 1))) && (phase[5] == SUPPORT || ((((rl_grp[0] >> 5) & 1) == 1))) && phase[0] == SUPPORT && !(ACT_7) && !((((rl_grp[0] >> 0) & 1) == 1)) && phase[2] == SUPPORT && !(ACT_9) && !((((rl_grp[0] >> 2) & 1) == 1)) && phase[4] == SUPPORT && !(ACT_11) && !((((rl_grp[0] >> 4) & 1) == 1))) -> phase[1] = LOWERING; printf("HX percept slip 1\n") }  /* percept slip leg 1 (environment) */
-     :: d_step { QUIET && (ACT_8) && phase[1] == FREE && !bump[1] -> bump[1] = 1; printf("HX percept bump 1\n") }  /* percept bump leg 1 (environment) */
+     :: d_step { QUIET && (ACT_8) && phase[1] == FREE && !bump[1] -> bump[1] = 1; bumped = 1; printf("HX percept bump 1\n") }  /* percept bump leg 1 (environment) */
      :: d_step { QUIET && (ACT_8) && bump[1] -> bump[1] = 0; printf("HX percept unbump 1\n") }  /* percept unbump leg 1 */
      :: d_step { QUIET && (ACT_9) && !(ACT_3) && (phase[2] == SUPPORT || phase[2] == LOWERING) -> phase[2] = LIFTING; printf("HX percept lift 2\n") }  /* percept lift leg 2 */
      :: d_step { QUIET && (ACT_9) && !(ACT_3) && phase[2] == LIFTING -> phase[2] = FREE; printf("HX percept clear 2\n") }  /* percept clear leg 2 */
      :: d_step { QUIET && (ACT_3) && !(ACT_9) && (phase[2] == LIFTING || phase[2] == FREE) -> phase[2] = LOWERING; printf("HX percept descend 2\n") }  /* percept descend leg 2 */
      :: d_step { QUIET && (ACT_3) && !(ACT_9) && phase[2] == LOWERING -> phase[2] = SUPPORT; bump[2] = 0; printf("HX percept touchdown 2\n") }  /* percept touchdown leg 2 */
      :: d_step { QUIET && phase[2] == SUPPORT && !(ACT_9) && ((phase[0] == SUPPORT || ((((rl_grp[0] >> 0) & 1) == 1))) && (phase[1] == SUPPORT || ((((rl_grp[0] >> 1) & 1) == 1))) && (phase[2] == SUPPORT || ((((rl_grp[0] >> 2) & 1) == 1))) && (phase[3] == SUPPORT || ((((rl_grp[0] >> 3) & 1) == 1))) && (phase[4] == SUPPORT || ((((rl_grp[0] >> 4) & 1) == 1))) && (phase[5] == SUPPORT || ((((rl_grp[0] >> 5) & 1) == 1))) && phase[1] == SUPPORT && !(ACT_8) && !((((rl_grp[0] >> 1) & 1) == 1)) && phase[5] == SUPPORT && !(ACT_12) && !((((rl_grp[0] >> 5) & 1) == 1))) -> phase[2] = LOWERING; printf("HX percept slip 2\n") }  /* percept slip leg 2 (environment) */
-     :: d_step { QUIET && (ACT_9) && phase[2] == FREE && !bump[2] -> bump[2] = 1; printf("HX percept bump 2\n") }  /* percept bump leg 2 (environment) */
+     :: d_step { QUIET && (ACT_9) && phase[2] == FREE && !bump[2] -> bump[2] = 1; bumped = 1; printf("HX percept bump 2\n") }  /* percept bump leg 2 (environment) */
      :: d_step { QUIET && (ACT_9) && bump[2] -> bump[2] = 0; printf("HX percept unbump 2\n") }  /* percept unbump leg 2 */
      :: d_step { QUIET && (ACT_10) && !(ACT_4) && (phase[3] == SUPPORT || phase[3] == LOWERING) -> phase[3] = LIFTING; printf("HX percept lift 3\n") }  /* percept lift leg 3 */
      :: d_step { QUIET && (ACT_10) && !(ACT_4) && phase[3] == LIFTING -> phase[3] = FREE; printf("HX percept clear 3\n") }  /* percept clear leg 3 */
      :: d_step { QUIET && (ACT_4) && !(ACT_10) && (phase[3] == LIFTING || phase[3] == FREE) -> phase[3] = LOWERING; printf("HX percept descend 3\n") }  /* percept descend leg 3 */
      :: d_step { QUIET && (ACT_4) && !(ACT_10) && phase[3] == LOWERING -> phase[3] = SUPPORT; bump[3] = 0; printf("HX percept touchdown 3\n") }  /* percept touchdown leg 3 */
      :: d_step { QUIET && phase[3] == SUPPORT && !(ACT_10) && ((phase[0] == SUPPORT || ((((rl_grp[0] >> 0) & 1) == 1))) && (phase[1] == SUPPORT || ((((rl_grp[0] >> 1) & 1) == 1))) && (phase[2] == SUPPORT || ((((rl_grp[0] >> 2) & 1) == 1))) && (phase[3] == SUPPORT || ((((rl_grp[0] >> 3) & 1) == 1))) && (phase[4] == SUPPORT || ((((rl_grp[0] >> 4) & 1) == 1))) && (phase[5] == SUPPORT || ((((rl_grp[0] >> 5) & 1) == 1))) && phase[0] == SUPPORT && !(ACT_7) && !((((rl_grp[0] >> 0) & 1) == 1)) && phase[4] == SUPPORT && !(ACT_11) && !((((rl_grp[0] >> 4) & 1) == 1))) -> phase[3] = LOWERING; printf("HX percept slip 3\n") }  /* percept slip leg 3 (environment) */
-     :: d_step { QUIET && (ACT_10) && phase[3] == FREE && !bump[3] -> bump[3] = 1; printf("HX percept bump 3\n") }  /* percept bump leg 3 (environment) */
+     :: d_step { QUIET && (ACT_10) && phase[3] == FREE && !bump[3] -> bump[3] = 1; bumped = 1; printf("HX percept bump 3\n") }  /* percept bump leg 3 (environment) */
      :: d_step { QUIET && (ACT_10) && bump[3] -> bump[3] = 0; printf("HX percept unbump 3\n") }  /* percept unbump leg 3 */
      :: d_step { QUIET && (ACT_11) && !(ACT_5) && (phase[4] == SUPPORT || phase[4] == LOWERING) -> phase[4] = LIFTING; printf("HX percept lift 4\n") }  /* percept lift leg 4 */
      :: d_step { QUIET && (ACT_11) && !(ACT_5) && phase[4] == LIFTING -> phase[4] = FREE; printf("HX percept clear 4\n") }  /* percept clear leg 4 */
      :: d_step { QUIET && (ACT_5) && !(ACT_11) && (phase[4] == LIFTING || phase[4] == FREE) -> phase[4] = LOWERING; printf("HX percept descend 4\n") }  /* percept descend leg 4 */
      :: d_step { QUIET && (ACT_5) && !(ACT_11) && phase[4] == LOWERING -> phase[4] = SUPPORT; bump[4] = 0; printf("HX percept touchdown 4\n") }  /* percept touchdown leg 4 */
      :: d_step { QUIET && phase[4] == SUPPORT && !(ACT_11) && ((phase[0] == SUPPORT || ((((rl_grp[0] >> 0) & 1) == 1))) && (phase[1] == SUPPORT || ((((rl_grp[0] >> 1) & 1) == 1))) && (phase[2] == SUPPORT || ((((rl_grp[0] >> 2) & 1) == 1))) && (phase[3] == SUPPORT || ((((rl_grp[0] >> 3) & 1) == 1))) && (phase[4] == SUPPORT || ((((rl_grp[0] >> 4) & 1) == 1))) && (phase[5] == SUPPORT || ((((rl_grp[0] >> 5) & 1) == 1))) && phase[1] == SUPPORT && !(ACT_8) && !((((rl_grp[0] >> 1) & 1) == 1)) && phase[3] == SUPPORT && !(ACT_10) && !((((rl_grp[0] >> 3) & 1) == 1)) && phase[5] == SUPPORT && !(ACT_12) && !((((rl_grp[0] >> 5) & 1) == 1))) -> phase[4] = LOWERING; printf("HX percept slip 4\n") }  /* percept slip leg 4 (environment) */
-     :: d_step { QUIET && (ACT_11) && phase[4] == FREE && !bump[4] -> bump[4] = 1; printf("HX percept bump 4\n") }  /* percept bump leg 4 (environment) */
+     :: d_step { QUIET && (ACT_11) && phase[4] == FREE && !bump[4] -> bump[4] = 1; bumped = 1; printf("HX percept bump 4\n") }  /* percept bump leg 4 (environment) */
      :: d_step { QUIET && (ACT_11) && bump[4] -> bump[4] = 0; printf("HX percept unbump 4\n") }  /* percept unbump leg 4 */
      :: d_step { QUIET && (ACT_12) && !(ACT_6) && (phase[5] == SUPPORT || phase[5] == LOWERING) -> phase[5] = LIFTING; printf("HX percept lift 5\n") }  /* percept lift leg 5 */
      :: d_step { QUIET && (ACT_12) && !(ACT_6) && phase[5] == LIFTING -> phase[5] = FREE; printf("HX percept clear 5\n") }  /* percept clear leg 5 */
      :: d_step { QUIET && (ACT_6) && !(ACT_12) && (phase[5] == LIFTING || phase[5] == FREE) -> phase[5] = LOWERING; printf("HX percept descend 5\n") }  /* percept descend leg 5 */
      :: d_step { QUIET && (ACT_6) && !(ACT_12) && phase[5] == LOWERING -> phase[5] = SUPPORT; bump[5] = 0; printf("HX percept touchdown 5\n") }  /* percept touchdown leg 5 */
      :: d_step { QUIET && phase[5] == SUPPORT && !(ACT_12) && ((phase[0] == SUPPORT || ((((rl_grp[0] >> 0) & 1) == 1))) && (phase[1] == SUPPORT || ((((rl_grp[0] >> 1) & 1) == 1))) && (phase[2] == SUPPORT || ((((rl_grp[0] >> 2) & 1) == 1))) && (phase[3] == SUPPORT || ((((rl_grp[0] >> 3) & 1) == 1))) && (phase[4] == SUPPORT || ((((rl_grp[0] >> 4) & 1) == 1))) && (phase[5] == SUPPORT || ((((rl_grp[0] >> 5) & 1) == 1))) && phase[2] == SUPPORT && !(ACT_9) && !((((rl_grp[0] >> 2) & 1) == 1)) && phase[4] == SUPPORT && !(ACT_11) && !((((rl_grp[0] >> 4) & 1) == 1))) -> phase[5] = LOWERING; printf("HX percept slip 5\n") }  /* percept slip leg 5 (environment) */
-     :: d_step { QUIET && (ACT_12) && phase[5] == FREE && !bump[5] -> bump[5] = 1; printf("HX percept bump 5\n") }  /* percept bump leg 5 (environment) */
+     :: d_step { QUIET && (ACT_12) && phase[5] == FREE && !bump[5] -> bump[5] = 1; bumped = 1; printf("HX percept bump 5\n") }  /* percept bump leg 5 (environment) */
      :: d_step { QUIET && (ACT_12) && bump[5] -> bump[5] = 0; printf("HX percept unbump 5\n") }  /* percept unbump leg 5 */
      :: d_step { QUIET && ACT_24 && !mb_moved[0] -> mb_moved[0] = 1; printf("HX stroke_done 24\n") }  /* percept stroke_done move_body */
      :: d_step { ACT_23 && rl_stage[0] == 2 && ((((rl_grp[0] >> 0) & 1) == 0 || phase[0] == 0) && (((rl_grp[0] >> 1) & 1) == 0 || phase[1] == 0) && (((rl_grp[0] >> 2) & 1) == 0 || phase[2] == 0) && (((rl_grp[0] >> 3) & 1) == 0 || phase[3] == 0) && (((rl_grp[0] >> 4) & 1) == 0 || phase[4] == 0) && (((rl_grp[0] >> 5) & 1) == 0 || phase[5] == 0)) && ((rl_grp[0] == 2 && (phase[0] == 0))) -> rl_prev[0] = rl_grp[0]; rl_grp[0] = 1; rl_stage[0] = 0; rl_armed[0] = 0; printf("HX advance 23 1\n") }  /* raise_legs advances to legs [0] */

@@ -9,10 +9,10 @@ state that violates its property and be a shortest one: as long as the native co
 breadth-first search makes shortest (SPIN's come from ``pan -i`` on a ``-DREACH`` build, see
 :mod:`verify.spin`).
 
-``bump-response``, ``every-leg-recovers`` and the gait properties are outside the export (see
-:mod:`verify.promela`): for the mutants whose expected property is one of them (no_bump_reflex,
-late_bump_reflex: bump-response; never_release_contact: every-leg-recovers), agreement is on the safety
-properties only, which never_release_contact also violates (no-deadlock).
+``bump-response`` is in the export too (a probe after each bump, the native definition: see
+:mod:`verify.promela`), so no_bump_reflex and late_bump_reflex are caught by both. ``every-leg-recovers``
+and the gait properties are outside it: SPIN reports them "not checked" (test_spin_verdicts.py); for
+never_release_contact (every-leg-recovers) agreement is on the rest, which it also violates (no-deadlock).
 
 Where ``spin`` or ``gcc`` is missing, every test here is skipped with that reason.
 """
@@ -40,7 +40,8 @@ pytestmark = pytest.mark.skipif(shutil.which("spin") is None or shutil.which("gc
                                        "backend agreement not checked")
 
 SAFETY = ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-leg-recovered-twice",
-          "no-deadlock", "bounded-fifo")
+          "no-deadlock", "bounded-fifo", "bump-response")
+"""What SPIN decides: the safety properties and bump-response (a probe of the delivery schedules after each bump)."""
 MUTANTS = pathlib.Path("tests/specs/mutants")
 EXPECTED = dict(line.split() for line in (MUTANTS / "EXPECTED").read_text().splitlines() if line.strip())
 SOAK = bool(os.environ.get("HEXNET_SOAK"))
@@ -82,8 +83,25 @@ def assert_agree(graph, props: tuple[str, ...], **options_) -> tuple:
 
 
 def assert_replays(model: Model, prop) -> None:
-    """SPIN's trail, rebuilt as native events, is possible step by step and ends violating ``prop``."""
+    """SPIN's trail, rebuilt as native events, is possible step by step and ends violating ``prop``
+    (bump-response: ends with a bump after which the native response check finds no schedule)."""
     assert prop.counterexample is not None, prop.name
+    if prop.name == "bump-response":
+        from hexnet.semantics import EventKind, Percept
+        from verify.counterexample import event_from_json
+        from verify.search import Exploration, _bump_response
+
+        events = [event_from_json(d) for d in prop.counterexample.to_json()["events"]]
+        s = model.initial()
+        for ev in events:
+            assert ev in model.events(s), ev
+            s, _ = model.step(s, ev)
+        last = events[-1]
+        assert last.kind is EventKind.PERCEPT and last.percept is Percept.BUMP
+        out = Exploration()
+        _bump_response(model, out, model.sem.movers, 0, 0, 0, last, s)
+        assert "bump-response" in out.findings
+        return
     _, violated = replay(model, prop.counterexample.to_json())  # raises if an event is not possible
     assert prop.name in violated
 
@@ -101,8 +119,8 @@ def test_backends_agree_on_every_mutant(name):
     expected = EXPECTED.get(name)  # test_check_mutants.py checks every mutant has one
     if expected in SAFETY:  # the seeded bug is caught by both, with the same property
         assert {p.name: p.holds for p in spin.properties}[expected] is False
-    else:  # bump-response or every-leg-recovers: not in the export
-        assert expected not in COVERED_BUILTINS
+    else:  # every-leg-recovers: not in the export
+        assert expected not in COVERED_BUILTINS and expected == "every-leg-recovers"
 
 
 QUIET = Environment(bumps=False, slips=False)
@@ -161,3 +179,15 @@ def test_a_budget_spent_while_shortening_keeps_the_verdicts(monkeypatch):
     for p in v.properties:
         if p.holds is False:
             assert_replays(model, p)
+
+
+@pytest.mark.parametrize("path", ["spec/hexapod.yaml", "tests/specs/mutants/no_bump_reflex.yaml",
+                                  "tests/specs/mutants/late_bump_reflex.yaml"])
+@pytest.mark.parametrize("bound", [2, 3])
+def test_backends_agree_on_bump_response_at_larger_response_bounds(path, bound):
+    """probe() nests one level of saved state per step of messages.response_bound."""
+    text = pathlib.Path(path).read_text(encoding="utf-8").replace("response_bound: 1", f"response_bound: {bound}")
+    assert f"response_bound: {bound}" in text
+    graph = hexnet.compile(hexnet.loads(text, path))
+    native, spin = assert_agree(graph, ("bump-response",))
+    assert native.properties[0].holds is path.startswith("spec/")
