@@ -261,7 +261,8 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--max-depth", type=int, default=None, metavar="D", help="stop at depth D (exit 3)")
     check.add_argument("--format", choices=["text", "json"], default="text", help="output format (default text)")
     check.add_argument("--backend", choices=["native", "spin"], default="native",
-                       help="native (default) or spin (exports Promela and runs Debian's spin)")
+                       help="native (default) or spin (exports Promela and runs Debian's spin; what SPIN does not "
+                            "decide, every-leg-recovers and the gait properties, is 'not checked': exit 3)")
     check.add_argument("--trace-out", metavar="FILE",
                        help="save the first counterexample as JSON (replay it with 'hexnet replay FILE')")
     check.add_argument("--trace-plot", metavar="FILE", help="draw the first counterexample as a basogram (.png/.svg)")
@@ -299,6 +300,9 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("format", choices=["promela"], help="the model language")
     export.add_argument("path", help="the spec file")
     export.add_argument("-o", "--output", help="output file (default: stdout)")
+    export.add_argument("--max-delay", default=None, metavar="K",
+                        help="world events a message in flight may be overtaken by: a number, or 'unbounded' "
+                             "(default: the spec's messages.max_delay), as for check")
     export.set_defaults(func=cmd_export)
 
     from hexnet.testing.fuzzcmd import add_parser as add_fuzz  # light: the campaign loads when it runs
@@ -565,16 +569,7 @@ def _check_options(args):
     from verify.check import Options
     from verify.search import Budget
 
-    delay: object = "spec"
-    if args.max_delay is not None:
-        text = args.max_delay.strip()
-        if text == "unbounded":
-            delay = None
-        elif re.fullmatch(r"[0-9]+", text) and int(text) <= _MAX_DELAY:
-            delay = int(text)
-        else:
-            raise _UsageExit(f"--max-delay must be a whole number of world events from 0 to {_MAX_DELAY}, "
-                             f"or 'unbounded', not {args.max_delay!r}")
+    delay = _max_delay(args.max_delay)
     words = {w.strip() for w in args.environment.split(",") if w.strip()}
     bad = words - {"bump", "slip", "crumble", "none", "unguarded"}
     if bad:
@@ -591,6 +586,19 @@ def _check_options(args):
     budget = Budget(args.max_states, args.max_memory, args.timeout, args.max_depth)
     return Options(Mode(args.mode), tuple(args.property), budget, env, delay,
                    first_violation=args.first_violation, reduce=not args.no_reduce, gaits=tuple(args.gait))
+
+
+def _max_delay(value: str | None) -> object:
+    """``--max-delay``: "spec" (not given), None (unbounded) or a non-negative int."""
+    if value is None:
+        return "spec"
+    text = value.strip()
+    if text == "unbounded":
+        return None
+    if re.fullmatch(r"[0-9]+", text) and int(text) <= _MAX_DELAY:
+        return int(text)
+    raise _UsageExit(f"--max-delay must be a whole number of world events from 0 to {_MAX_DELAY}, "
+                     f"or 'unbounded', not {value!r}")
 
 
 def _environment(words: set[str]):
@@ -817,11 +825,12 @@ def cmd_export(args) -> int:
     if graph is None:
         return EXIT_INPUT
     from hexnet.errors import UsageError
+    from verify.check import Options
     from verify.promela import export_promela
 
     try:
-        text = export_promela(graph)
-    except UsageError as exc:  # what the export does not cover (too many legs, say): said, never exit 4
+        text = export_promela(graph, Options(max_delay=_max_delay(args.max_delay)))
+    except (_UsageExit, UsageError) as exc:  # what the export does not cover (too many legs, say): never exit 4
         print(f"hexnet export: {args.path}: {exc}", file=sys.stderr)
         return EXIT_INPUT
     _emit(text, args.output)

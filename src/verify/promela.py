@@ -5,15 +5,22 @@ explores (async delivery, the same slicing, environment assumptions and
 ``max_delay``), written from the compiled :class:`~hexnet.graph.NetGraph`, so
 SPIN's verdicts can cross-check the native checker's.
 
-Covered: async mode with ``max_delay`` 0 (world events only while no relevant
-message is in flight) or unbounded; bumps and (guarded or unguarded) slips;
-the spec's gait or the free gait, without gait switching; reduced (sliced) or
-unreduced (``Options.reduce``) links; the safety properties: every compiled
-invariant instance, ``bounded-fifo`` and ``no-deadlock``, each an assertion.
-Not covered, and refused with a :class:`~hexnet.errors.UsageError` when asked
-for: sync mode, ``max_delay`` above 0, ``bump-response``,
-``every-leg-recovers``, ``gait-cycles`` and ``gait-switching``. SPIN does no
-symmetry reduction: it explores the native model without it.
+Covered: async mode at any ``max_delay``: 0 (world events only while no
+relevant message is in flight), k > 0 (every message in flight carries its age,
+``qa``: the percepts that overtook it; a percept waits while some message has
+aged k, and ages every message in flight) or unbounded; bumps and (guarded or
+unguarded) slips; the spec's gait or the free gait, without gait switching;
+reduced (sliced) or unreduced (``Options.reduce``) links; the safety properties:
+every compiled invariant instance, ``bounded-fifo`` and ``no-deadlock``, each an
+assertion; and ``bump-response``, the native definition (after a bump that finds
+move_body active, *some* schedule of at most ``messages.response_bound``
+deliveries inactivates it): an existential over schedules, which no LTL formula
+over one run states, so ``probe()`` searches those schedules depth first over
+saved copies of the state (hidden, outside the state vector) and the result is
+asserted. Not covered, and refused with a :class:`~hexnet.errors.UsageError`
+when asked for: sync mode, ``every-leg-recovers``, ``gait-cycles`` and
+``gait-switching`` (``check --backend spin`` reports these "not checked"). SPIN
+does no symmetry reduction: it explores the native model without it.
 
 Shape: one ``init`` process; a ``d_step`` sets the start state, which is the
 native checker's (``Model.initial``: ``hexnet.semantics``' quiescent start,
@@ -55,8 +62,8 @@ from verify.model import Model
 __all__ = ["export_promela", "PromelaModel", "translate", "parse_trail", "COVERED_BUILTINS", "UNCOVERED",
            "DEADLOCK_TEXT", "DEADLOCK_DETAIL"]
 
-COVERED_BUILTINS = ("no-deadlock", "bounded-fifo")
-UNCOVERED = ("bump-response", "every-leg-recovers", "gait-cycles", "gait-switching")
+COVERED_BUILTINS = ("no-deadlock", "bounded-fifo", "bump-response")
+UNCOVERED = ("every-leg-recovers", "gait-cycles", "gait-switching")
 DEADLOCK_TEXT = "some step of the network or the robot is always possible"  # as verify.search words it
 DEADLOCK_DETAIL = "nothing can happen but a bump or a slip: the network and the robot are stuck"
 
@@ -107,9 +114,8 @@ def translate(graph: NetGraph, options=None, *, report_once: bool = True) -> Pro
     # which SPIN does not do (so SPIN's state count is the native count without symmetry, plus one).
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
                   reduce=getattr(options, "reduce", True), symmetry=False)
-    if model.max_delay not in (0, None):
-        raise UsageError("the Promela export covers async mode with max_delay 0 or unbounded; "
-                         f"max_delay {model.max_delay} needs the native backend")
+    if model.max_delay is not None and not 0 <= model.max_delay <= 255:
+        raise UsageError(f"the Promela export covers max_delay 0 to 255 or unbounded, not {model.max_delay}")
     return _Writer(model, tuple(options.properties), report_once).write()
 
 
@@ -120,13 +126,15 @@ class _Writer:
         self.sem = sem = model.sem
         self.g = model.graph
         self.L = sem.legs
+        # max_delay k > 0: every message in flight carries its age (world events that overtook it), as natively
+        self.aging = model.max_delay is not None and model.max_delay > 0
         inv_names = [i.name for i in model.inv.declared]
         known = inv_names + list(COVERED_BUILTINS)
         bad = [p for p in wanted if p in UNCOVERED]
         if bad:
-            raise UsageError(f"the Promela export does not cover {bad[0]!r} (liveness, bump-response and gait "
-                             "properties need the native backend); it covers the invariants, bounded-fifo and "
-                             "no-deadlock")
+            raise UsageError(f"the Promela export does not cover {bad[0]!r} (liveness and the gait properties "
+                             "need the native backend); it covers the invariants, bounded-fifo, no-deadlock and "
+                             "bump-response")
         unknown = [p for p in wanted if p not in known]
         if unknown:
             raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known + list(UNCOVERED)))}")
@@ -320,7 +328,9 @@ class _Writer:
         w(" * generated by hexnet's verify.promela: the transition system of the native checker, translated.")
         w(f" * mode async; messages.capacity {self.cap}; max_delay "
           + ("0: world events only while no relevant message is in flight" if m.max_delay == 0
-             else "unbounded: world events at any time"))
+             else "unbounded: world events at any time" if m.max_delay is None
+             else f"{m.max_delay}: a world event only while no message in flight has been overtaken by"
+                  f" {m.max_delay} world events (qa: each message's age)"))
         start_gait = self._gait()
         w(f" * raise_legs gait: {start_gait} (no gait switching)")
         w(" * assumptions:")
@@ -350,6 +360,8 @@ class _Writer:
         w(f"bool out[{n}];")
         w(f"bool qv[{n * CAP}];")
         w(f"byte qn[{n}];")
+        if self.aging:
+            w(f"byte qa[{n * CAP}];  /* per FIFO slot: the world events (percepts) that overtook it; unused 0 */")
         w(f"byte phase[{L}];  /* SUPPORT, LIFTING, FREE, LOWERING */")
         w(f"bool bump[{L}];")
         nr, nm, nl = len(self.raisers), len(self.movers), len(self.lowerers)
@@ -384,6 +396,15 @@ class _Writer:
         if "no-deadlock" in self.props:
             deadlock_assert = len(self.asserts)
             self.asserts.append(("no-deadlock", DEADLOCK_TEXT, DEADLOCK_DETAIL))
+        self.response = "bump-response" in self.props and bool(self.movers)
+        if self.response:  # no move_body: nothing to inhibit, the property holds (as natively)
+            bound = m.response_bound
+            self.asserts.append(("bump-response", f"after a bump, move_body is inhibited within {bound} network steps",
+                                 f"no schedule of {bound} deliveries stops move_body"))
+            w("hidden byte bumped;  /* the event just taken was a bump */")
+            w("hidden byte responded;  /* probe(): some schedule of response_bound deliveries stops move_body */")
+            w("hidden byte povf, pi;")
+            w("hidden byte " + ", ".join(f"pt{l}" for l in range(1, bound + 1)) + ";" if bound else "")
         self.flag = {name: i for i, name in enumerate(dict.fromkeys(a[0] for a in self.asserts))}
         if self.asserts:
             w(f"hidden byte reported[{len(self.flag)}];  /* per property: " + ", ".join(self.flag) + " */")
@@ -399,6 +420,11 @@ class _Writer:
             w(f"#define ACT_{k} {self.act_def(k)}  /* {sem.node_ids[k]} */")
         w("#define SUPMASK (" + " + ".join(f"((phase[{i}] == SUPPORT) << {i})" for i in range(L)) + ")")
         w("#define QUIET (" + (" && ".join(f"qn[{t}] == 0" for t in range(NT)) or "1") + ")")
+        if self.aging:
+            w(f"#define MAXD {m.max_delay}")
+            w("/* some message in flight has been overtaken by max_delay world events: it must arrive first */")
+            w("#define AGED (" + (" || ".join(f"(qn[{t}] > 0 && qa[{t * CAP}] >= MAXD)" for t in range(NT)) or "0")
+              + ")")
         self.events = self._events()
         w("/* no-deadlock as the native checker defines it: some event other than a bump or a slip is enabled")
         w("   (the disjunction of the guards of the non-environment options of init's loop, below) */")
@@ -409,10 +435,27 @@ class _Writer:
         w("  tj = 0;")
         w("  do :: tj < CAP - 1 -> qv[t * CAP + tj] = qv[t * CAP + tj + 1]; tj++ :: else -> break od;")
         w("  qv[t * CAP + CAP - 1] = 0;")
+        if self.aging:
+            w("  tj = 0;")
+            w("  do :: tj < CAP - 1 -> qa[t * CAP + tj] = qa[t * CAP + tj + 1]; tj++ :: else -> break od;")
+            w("  qa[t * CAP + CAP - 1] = 0;")
         w("  qn[t]--")
         w("}")
         w("")
+        if self.aging:
+            w("/* a world event (a percept) overtakes every message in flight: each ages by one */")
+            w("inline age() {")
+            w("  ti = 0;")
+            w(f"  do :: ti < {NT} ->")
+            w("       tj = 0;")
+            w("       do :: tj < qn[ti] -> qa[ti * CAP + tj]++; tj++ :: else -> break od;")
+            w("       ti++")
+            w("     :: else -> break od")
+            w("}")
+            w("")
         self._settle(w)
+        if self.response:
+            self._probe(w)
         self._check(w, fifo_assert, deadlock_assert)
         self._init(w)
         text = "\n".join(out) + "\n"
@@ -461,7 +504,9 @@ class _Writer:
         w("  do")
         w("  :: ti < %d ->" % len(self.tracked))
         w("     if :: wnt[ti] != out[ti] ->")
-        w("          if :: qn[ti] >= CAP -> qn[ti]--; qv[ti * CAP + qn[ti]] = 0; if :: ovf == 0 -> ovf = ti + 1"
+        cancel_age = " qa[ti * CAP + qn[ti]] = 0;" if self.aging else ""
+        w("          if :: qn[ti] >= CAP -> qn[ti]--; qv[ti * CAP + qn[ti]] = 0;" + cancel_age
+          + " if :: ovf == 0 -> ovf = ti + 1"
           " :: else -> skip fi")
         w("             :: else -> qv[ti * CAP + qn[ti]] = wnt[ti]; qn[ti]++ fi;")
         w("          out[ti] = wnt[ti]")
@@ -469,6 +514,69 @@ class _Writer:
         w("     ti++")
         w("  :: else -> break")
         w("  od")
+        w("}")
+        w("")
+
+    def _state_arrays(self) -> list[tuple[str, str, int]]:
+        """(type, name, size) of every array a delivery and settle() may change."""
+        n, CAP = max(len(self.tracked), 1), self.cap
+        nr, nm, nl = (max(len(x), 1) for x in (self.raisers, self.movers, self.lowerers))
+        out = [("bool", "reg", n), ("bool", "out", n), ("bool", "qv", n * CAP), ("byte", "qn", n)]
+        if self.aging:
+            out.append(("byte", "qa", n * CAP))
+        out += [(self.mask_t, "rl_grp", nr), (self.mask_t, "rl_prev", nr), ("byte", "rl_stage", nr),
+                ("bool", "rl_armed", nr), ("bool", "mb_moved", nm), ("bool", "ll_has", nl), (self.mask_t, "ll_low", nl)]
+        return out
+
+    def _probe(self, w) -> None:
+        """``probe()``: ``responded`` = some schedule of at most ``response_bound`` deliveries (each with its
+        settle()) leaves every move_body inactive, searched depth first over saved copies of the state and
+        restored after: the native ``verify.search._bump_response``, which searches the same schedules."""
+        bound, NT = self.m.response_bound, len(self.tracked)
+        arrays = self._state_arrays()
+        w("#define MOVING (" + " || ".join(self.act(k) for k in self.movers) + ")")
+        for level in range(bound):
+            for typ, name, size in arrays:
+                w(f"hidden {'byte' if typ == 'bool' else typ} sv{level}_{name}[{size}];")
+            for what, (a, b) in (("save", ("sv{l}_{x}", "{x}")), ("restore", ("{x}", "sv{l}_{x}"))):
+                w(f"inline {what}{level}() {{")
+                for typ, name, size in arrays:
+                    dst, src = a.format(l=level, x=name), b.format(l=level, x=name)
+                    w(f"  pi = 0; do :: pi < {size} -> {dst}[pi] = {src}[pi]; pi++ :: else -> break od;")
+                w("  skip")
+                w("}")
+
+        def level(l: int, pad: str) -> None:
+            v = f"pt{l}"
+            w(f"{pad}save{l - 1}();")
+            w(f"{pad}{v} = 0;")
+            w(f"{pad}do")
+            w(f"{pad}:: {v} < {NT} && !responded ->")
+            w(f"{pad}   if")
+            w(f"{pad}   :: qn[{v}] > 0 ->")
+            w(f"{pad}      deliver({v}); settle();")
+            w(f"{pad}      if")
+            w(f"{pad}      :: !MOVING -> responded = 1")
+            if l < bound:
+                w(f"{pad}      :: else ->")
+                level(l + 1, pad + "         ")
+            else:
+                w(f"{pad}      :: else -> skip")
+            w(f"{pad}      fi;")
+            w(f"{pad}      restore{l - 1}()")
+            w(f"{pad}   :: else -> skip")
+            w(f"{pad}   fi;")
+            w(f"{pad}   {v}++")
+            w(f"{pad}:: else -> break")
+            w(f"{pad}od")
+
+        w("inline probe() {")
+        w("  responded = 0;")
+        w("  povf = ovf;")
+        if bound > 0 and NT:
+            level(1, "  ")
+            w("  ;")
+        w("  ovf = povf")
         w("}")
         w("")
 
@@ -485,6 +593,15 @@ class _Writer:
                 w(f"  if :: ovf != 0{' && ' + first[:-4] if first else ''} ->{mark}"
                   f" assert(hx[{a}] || REPLAY_ON || ovf == 0) /* bounded-fifo */")
                 w("     :: else -> skip fi;")
+                continue
+            if name == "bump-response":
+                w(f"  /* {a}: bump-response: after a bump while move_body is active, some schedule of at most"
+                  f" {self.m.response_bound} deliveries inactivates it (probe) */")
+                w(f"  if :: {first}bumped && MOVING -> probe();")
+                w(f"        if :: !responded ->{mark} assert(hx[{a}] || REPLAY_ON || responded) /* bump-response */"
+                  " :: else -> skip fi")
+                w("     :: else -> skip fi;")
+                w("  bumped = 0;")
                 continue
             if name == "no-deadlock":
                 # Written out where check() is used, after it: NETEV is too long for an inline's body.
@@ -512,7 +629,9 @@ class _Writer:
             link = g.edge(e)
             out.append(_Option(f"qn[{t}] > 0", f"deliver({t})", f"deliver {e}",
                                f"deliver {link.kind.value} {link.src} -> {link.dst}"))
-        quiet = "QUIET && " if m.max_delay == 0 else ""  # max_delay 0: percepts only while nothing is in flight
+        # max_delay 0: percepts only while nothing is in flight; k > 0: while no message has aged k; they age all
+        quiet = "QUIET && " if m.max_delay == 0 else "!AGED && " if self.aging else ""
+        aged = "; age()" if self.aging else ""
         env_on = env.bumps or env.slips
         for leg in range(L):
             up, down = self.up(leg), self.down(leg)
@@ -529,13 +648,14 @@ class _Writer:
                     guard += " && " + self._slip_guard(leg)
                 opts.append(("slip", guard, f"{ph} = LOWERING", True))
             if env_on and env.bumps:
-                opts.append(("bump", f"{up} && {ph} == FREE && !bump[{leg}]", f"bump[{leg}] = 1", True))
+                opts.append(("bump", f"{up} && {ph} == FREE && !bump[{leg}]",
+                             f"bump[{leg}] = 1" + ("; bumped = 1" if self.response else ""), True))
             opts.append(("unbump", f"{up} && bump[{leg}]", f"bump[{leg}] = 0", False))
             for name, guard, body, environmental in opts:
-                out.append(_Option(f"{quiet}{guard}", body, f"percept {name} {leg}", f"percept {name} leg {leg}",
+                out.append(_Option(f"{quiet}{guard}", body + aged, f"percept {name} {leg}", f"percept {name} leg {leg}",
                                    environmental))
         for j, k in enumerate(self.movers):
-            out.append(_Option(f"{quiet}{self.act(k)} && !mb_moved[{j}]", f"mb_moved[{j}] = 1", f"stroke_done {k}",
+            out.append(_Option(f"{quiet}{self.act(k)} && !mb_moved[{j}]", f"mb_moved[{j}] = 1{aged}", f"stroke_done {k}",
                                f"percept stroke_done {sem.node_ids[k]}"))
         for r, k in enumerate(self.raisers):
             for target, cond in self._advances(k):
