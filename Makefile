@@ -71,7 +71,7 @@ bench: $(STAMP)
 soak: $(STAMP)
 	HEXNET_SOAK=1 $(BIN)/python -m pytest -q -p no:cacheprovider tests/property/test_verify_reference.py \
 	    tests/integration/test_check_mutants.py tests/integration/test_spin_agreement.py \
-	    tests/integration/test_fuzz.py tests/property/test_run_properties.py \
+	    tests/integration/test_fuzz.py tests/property/test_run_properties.py tests/integration/test_check_deletions.py \
 	    --hypothesis-show-statistics
 	@echo "make soak: with max_delay 1 the shipped hexapod breaks adjacency (a slip's support inhibit overtaken by a lift):"
 	$(BIN)/hexnet check spec/hexapod.yaml --max-delay 1 --property adjacent-never-both-free \

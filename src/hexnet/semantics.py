@@ -537,18 +537,12 @@ class Semantics:
         if gait == m.gait and m.group in groups:
             nxt = groups[(groups.index(m.group) + 1) % len(groups)]
             if not set(nxt) & set(last):
-                # A leg of the next group, or a neighbour of one, that slipped is still being placed: wait for it.
-                return [nxt] if self._may_lift(nxt, phase) else []
+                # A leg of the next group that slipped is still being placed: wait for it.
+                return [nxt] if all(phase[i] is Phase.SUPPORT for i in nxt) else []
         for g in groups:  # a gait switch: the first group that does not repeat a leg
             if not set(g) & set(last):
-                return [g] if self._may_lift(g, phase) else []
+                return [g] if all(phase[i] is Phase.SUPPORT for i in g) else []
         return self._free_candidates(last, phase)  # spontaneous free gait
-
-    def _may_lift(self, group: Sequence[int], phase: Sequence[Phase]) -> bool:
-        """A group may be lifted only while it and every neighbour of it stand: permission, not a veto
-        racing the lift (a foot still regaining its hold keeps its neighbours down)."""
-        return all(phase[i] is Phase.SUPPORT and all(phase[j] is Phase.SUPPORT for j in self._adjacent[i])
-                   for i in group)
 
     def _free_candidates(self, last: tuple[int, ...], phase: Sequence[Phase]) -> list[tuple[int, ...]]:
         """Free-gait choices: any single supporting leg not just recovered whose neighbours all support."""

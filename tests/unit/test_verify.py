@@ -114,7 +114,8 @@ def test_violation_has_a_shortest_located_replayable_counterexample(no_support):
 
 
 def test_budgets_end_inconclusive_with_an_honest_report(hexapod):
-    v = check(hexapod, Options(properties=("adjacent-never-both-free",), budget=Budget(max_states=500)))
+    v = check(hexapod, Options(properties=("adjacent-never-both-free",), budget=Budget(max_states=500),
+                               gaits=("wave",)))  # one search: --max-states bounds each gait's
     assert v.verdict == "inconclusive" and v.exit_code == 3
     assert v.coverage["stopped_by"] == "max-states" and 500 <= v.states <= 550 and v.coverage["frontier"] > 0
     t = check(hexapod, Options(properties=("adjacent-never-both-free",), budget=Budget(timeout=0.05)))

@@ -322,25 +322,24 @@ def test_the_memory_budget_is_on_the_heap_held_at_each_look(small, monkeypatch):
     assert (ex.states, ex.transitions, ex.depth, ex.frontier) == (23, 29, 9, 6)
 
 
-def test_a_free_gait_that_may_repeat_a_leg_has_a_fair_cycle_never_recovering_the_other():
-    """The 2-leg corpus network in the free gait without its last-leg memory: a fair cycle recovers leg 1
-    again and again and never leg 0; the counterexample is a lasso (stem, then the cycle from event 40),
-    its cycle's events found back through the kept graph's index."""
+def test_a_free_gait_that_may_repeat_a_leg_is_live_only_under_the_progress_rule():
+    """The 2-leg corpus network in the free gait without its last-leg memory: raise_legs may recover leg 1
+    again and again. Under the runtime's progress rule (strong fairness of raise_legs' choice: a leg it
+    may lift infinitely often is lifted; the free gait lifts the most limiting leg) every leg recovers,
+    and the verdict names that assumption; without that fairness (the cycle below) leg 0 would starve."""
     from verify.check import Options, check
+    from verify.liveness import fair_lasso
+    from verify.model import Model
+    from verify.search import explore
 
     text = SMALL.read_text(encoding="utf-8")
     gait = '      gait:\n        default: "wave"\n        choices:\n          ["wave", "free"]\n'
     assert gait in text
     text = text.replace(gait, gait.replace('"wave"', '"free"', 1) + "      remember_last: {default: false}\n")
-    v = check(hexnet.compile(hexnet.loads(text, "<free gait, remember_last false>")),
-              Options(properties=("every-leg-recovers",)))
+    graph = hexnet.compile(hexnet.loads(text, "<free gait, remember_last false>"))
+    v = check(graph, Options(properties=("every-leg-recovers",), gaits=("free",)))
     (r,) = v.properties
-    assert (v.verdict, r.name, r.holds) == ("violated", "every-leg-recovers", False)
-    cex = r.counterexample.to_json()
-    assert (cex["text"], cex["detail"], cex["loop_start"]) == (
-        "leg 0 is recovered infinitely often", "a fair cycle never recovers leg 0", 40)
-    events = cex["events"]
-    assert len(events) == 61
-    cycle = events[cex["loop_start"] - 1:]
-    assert [e["group"] for e in cycle if e["kind"] == "advance"] == [[1]]
-    assert events[cex["loop_start"] - 2] == {**cycle[-1], "n": cex["loop_start"] - 1}  # it closes the loop
+    assert (v.verdict, r.name, r.holds) == ("holds", "every-leg-recovers", True)
+    assert any("strong fairness of raise_legs' choice" in a for a in v.assumptions)
+    ex = explore(Model(graph, gait="free"), keep_graph=True)
+    assert fair_lasso(ex, 0) is None  # the cycle recovering leg 1 forever passes states offering leg 0
