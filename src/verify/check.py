@@ -211,9 +211,15 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
     # The gait-switching search is independent of the others: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options, gaits) if "gait-switching" in wanted else None
     runs: list[_GaitRun] = []
-    for gait in gaits:  # --timeout and --max-memory bound the whole check: each search gets what is left
+    for gait in gaits:  # the budget bounds the whole check: each search gets what the ones before it left
+        stored = sum(r.ex.states for r in runs)
+        if runs and (options.budget.max_states is not None and stored >= options.budget.max_states
+                     or runs[-1].ex.stopped_by in ("max-states", "max-memory", "timeout")):
+            break
+        left = options if options.budget.max_states is None else dataclasses.replace(
+            options, budget=dataclasses.replace(options.budget, max_states=options.budget.max_states - stored))
         try:
-            runs.append(_search_gait(graph, options, gait, wanted, known, allowance))
+            runs.append(_search_gait(graph, left, gait, wanted, known, allowance))
         except BudgetSpent as spent:
             if not runs:
                 if switching is not None:
@@ -300,7 +306,8 @@ def _search_gait(graph: NetGraph, options: Options, gait: str | None, wanted: li
     groups = model.sem.gait_groups.get(gait) if gait is not None else None
     order = "gait-cycles" in wanted and bool(groups)
     seen: set = set()
-    ex = explore(model, allowance.for_search(), keep_graph=liveness, response_movers=movers,
+    budget = dataclasses.replace(allowance.for_search(), max_states=options.budget.max_states)  # what is left
+    ex = explore(model, budget, keep_graph=liveness, response_movers=movers,
                  stop_on_finding=options.first_violation,
                  advance_check=_order_check(model, gait, groups, seen) if order else None)
     run = _GaitRun(gait, model, ex, {}, seen)
