@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from hexnet import expr as X
 from hexnet.diagnostics import Diagnostic, Severity, Span
 from hexnet.errors import SpecError
@@ -9,7 +11,7 @@ from hexnet.graph import OPERATOR, BehaviorNode, LinkEdge, NetGraph, Network
 from hexnet.spec.build import for_env
 from hexnet.spec.model import LinkKind, Per, Ref, Source, Spec
 
-__all__ = ["compile", "expand", "instance_id"]
+__all__ = ["compile", "expand", "instance_id", "LegGap", "leg_gaps"]
 
 
 def instance_id(name: str, leg: int | None) -> str:
@@ -83,6 +85,87 @@ def expand(spec: Spec) -> tuple[Network, list[Diagnostic]]:
             diags.append(Diagnostic(link.for_.span, "E201", f"for-template '{link.for_.text}' expands to no link",
                                     Severity.ERROR))
     return Network(tuple(nodes), tuple(edges)), diags
+
+
+@dataclass(frozen=True, slots=True)
+class LegGap:
+    """A per-leg link template that leaves out legs the robot has (lint W207, counterexample suspects).
+
+    ``variable`` is the loop variable of the clause ``clause`` (the text of that for-clause), ``covered``
+    the legs it takes in the template's expansion and ``missing`` the robot's legs it never takes.
+    """
+
+    link: int  # position of the template in spec.links
+    variable: str
+    clause: str
+    covered: tuple[int, ...]
+    missing: tuple[int, ...]
+
+
+def _per_leg_domain(node) -> bool:
+    """Whether a for-clause's iterable is a per-leg pattern meant to range over legs: ``legs``, a
+    ``range(...)`` or a literal list. A declared leg set (``left``) or ``adjacent(i)`` names its subset
+    on purpose, and a clause over pairs (``(i, j) in adjacency``) is not one variable per leg."""
+    import ast
+
+    if isinstance(node, ast.Name):
+        return node.id == "legs"
+    if isinstance(node, ast.Call):
+        return isinstance(node.func, ast.Name) and node.func.id == "range"
+    return isinstance(node, (ast.List, ast.Tuple))
+
+
+def leg_gaps(spec: Spec, network: Network | None = None) -> list[LegGap]:
+    """The per-leg link templates of ``spec`` whose expansion does not cover every leg of the robot.
+
+    A template counts when one of its for-clauses binds a single variable over a per-leg pattern
+    (``legs``, ``range(...)``, a literal list; see :func:`_per_leg_domain`) that does not depend on
+    an earlier clause's variable, and the variable is used as a leg (in an end's index or in the
+    ``when``). Its coverage is the set of values it takes in the links the template made; the gap
+    is every leg of ``range(robot.legs)`` it never takes: ``for: "i in range(5)"`` on six legs, or
+    ``for: "i in [0, 1, 2, 3, 4]"``. A template that failed to expand, or made fewer links than it
+    has bindings (a link to nothing, a self link: lint's errors), is left to those errors.
+    """
+    if network is None:
+        network, _ = expand(spec)
+    legs = set(range(spec.robot.legs))
+    env = for_env(spec.robot)
+    made: dict[int, list] = {}
+    for e in network.edges:
+        if e.link >= 0:
+            made.setdefault(e.link, []).append(e)
+    out = []
+    for k, link in enumerate(spec.links):
+        if link.for_ is None:
+            continue
+        try:
+            clauses = X.parse_for(link.for_.text)
+            bindings = X.expand_for(clauses, env)
+            used = set()
+            for ref in (link.src, link.dst):
+                if ref.index is not None:
+                    used |= {n for n, arity, _c in X.names_used(X.parse_expr(ref.index)) if arity == -1}
+            if link.when is not None:
+                used |= {n for n, arity, _c in X.names_used(X.parse_expr(link.when.text)) if arity == -1}
+        except Exception:  # reported by expand (E107) and the loader
+            continue
+        edges = made.get(k, [])
+        if not bindings or len(edges) != len(bindings):
+            continue
+        earlier: set[str] = set()
+        for clause in clauses:
+            names = {n for n, arity, _c in X.names_used(clause.iterable) if arity == -1}
+            single = len(clause.targets) == 1
+            if single and not names & earlier and _per_leg_domain(clause.iterable) and clause.targets[0] in used:
+                v = clause.targets[0]
+                values = [dict(e.bindings).get(v) for e in edges]
+                if all(isinstance(x, int) and not isinstance(x, bool) for x in values):
+                    covered = set(values)
+                    missing = sorted(legs - covered)
+                    if missing and covered <= legs:
+                        out.append(LegGap(k, v, clause.text, tuple(sorted(covered)), tuple(missing)))
+            earlier |= set(clause.targets)
+    return out
 
 
 def compile(spec: Spec) -> NetGraph:  # noqa: A001 - the public name the design fixes

@@ -179,6 +179,16 @@ _ALL = [
     _c("W206", W, "behavior never inhibited where the architecture requires it",
        "A free_leg instance does not inhibit the contact_leg of its own leg, so both could drive "
        "the same leg (paper, section 2.2)."),
+    _c("W207", W, "per-leg link template leaves out a leg",
+       "A link template whose for-clause ranges one variable over legs (a range(...) or a literal "
+       "list of leg numbers, used as a leg in the link's ends or its 'when') never takes some leg the "
+       "robot has, so the links it makes for the other legs are missing for that one: for example "
+       "support's inhibits written for 'i in range(5)' on a six-legged robot leave leg 5's neighbours "
+       "unprotected. Write 'i in legs', or name a declared leg set (robot.sets) if the subset is meant. "
+       "The checker lists such a template among a counterexample's suspects when the violation involves "
+       "a leg it leaves out.",
+       'links:\n  - {from: support, to: "free_leg[j]", kind: inhibit, for: "i in range(5), j in adjacent(i)", '
+       'when: "free(i)"}   # 6 legs: leg 5 is left out'),
     _c("E301", E, "gait lifts adjacent legs",
        "A gait group lifts two legs that are adjacent, which the support rule forbids "
        "(paper, section 3.1)."),

@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
-from hexnet.compiler import expand
+from hexnet.compiler import expand, leg_gaps
 from hexnet.diagnostics import CODES, LOAD_CODES, Diagnostic, Severity, Span
 from hexnet.geometry import envelope_margin
 from hexnet.graph import Network
@@ -62,6 +62,7 @@ def lint_spec(spec: Spec) -> list[Diagnostic]:
     diags += _inhibit_cycles(network)
     diags += _without_effect(spec, network)
     diags += _exclusion(spec, network)
+    diags += _leg_templates(spec, network)
     diags += _gaits(spec)
     return diags
 
@@ -168,6 +169,25 @@ def _exclusion(spec: Spec, network: Network) -> list[Diagnostic]:
         out.append(_d(span, "W206", f"{free} does not inhibit {contact} of the same leg (legs {legs}): "
                                     "both could drive the leg",
                       f'add {{from: "{free}[i]", to: "{contact}[i]", kind: inhibit, for: "i in legs"}}'))
+    return out
+
+
+def _legs_text(legs: Sequence[int]) -> str:
+    return ("leg " if len(legs) == 1 else "legs ") + ", ".join(str(i) for i in legs)
+
+
+def _leg_templates(spec: Spec, network: Network) -> list[Diagnostic]:
+    """W207: a per-leg link template (``for: "i in range(5)"`` on six legs) that leaves out a leg."""
+    out = []
+    for gap in leg_gaps(spec, network):
+        link = spec.links[gap.link]
+        arrow = "-|" if link.kind is LinkKind.INHIBIT else "->"
+        assert link.for_ is not None
+        out.append(_d(link.for_.span, "W207",
+                      f"link template {link.src} {arrow} {link.dst} leaves out {_legs_text(gap.missing)} of the "
+                      f"robot's {spec.robot.legs}: '{gap.clause}' never binds {gap.variable} to "
+                      + ("it" if len(gap.missing) == 1 else "them"),
+                      f"write '{gap.variable} in legs', or a declared leg set if the subset is meant"))
     return out
 
 

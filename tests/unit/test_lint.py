@@ -67,6 +67,8 @@ CASES: dict[str, tuple[bytes | None, Limits, tuple[int, int] | None]] = {
     "W204": (patch(ADD_SUPPORT).encode(), Limits(), (20, 3)),
     "E205": (patch(("[[0, 1], [1, 2]", "[[0, 0], [1, 2]")).encode(), Limits(), (5, 15)),
     "W206": (patch((CONTACT_LINK, "")).encode(), Limits(), (16, 3)),
+    "W207": (patch(('kind: inhibit, for: "i in legs"}', 'kind: inhibit, for: "i in range(5)"}')).encode(), Limits(),
+             (21, 70)),
     "E301": (patch(ADD_PAIRS).encode(), Limits(), (25, 11)),
     "E302": (patch(("stride: 0.24 m", "stride: 1.0 m")).encode(), Limits(), (24, 12)),
     "E303": (patch(("[1, 3, 5]]", "[1, 3]]")).encode(), Limits(), (24, 3)),

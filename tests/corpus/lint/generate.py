@@ -208,6 +208,11 @@ MUTATIONS: list[tuple[str, str, list[tuple[str, str]]]] = [
     ("E205", "triple", [(ADJ, ADJ.replace("[[0, 1]", "[[0, 1, 2]"))]),
     ("E205", "single", [(ADJ, ADJ.replace("[[0, 1]", "[[0]"))]),
     ("E205", "repeated-pair", [(ADJ, ADJ.replace("[2, 5]]", "[2, 5], [1, 0]]"))]),
+    # W207 a per-leg link template leaves out a leg
+    ("W207", "free-contact-range-5", [(FC, FC.replace('"i in legs"', '"i in range(5)"'))]),
+    ("W207", "raise-list-without-3", [(RL, RL.replace('"i in legs"', '"i in [0, 1, 2, 4, 5]"'))]),
+    ("W207", "support-range-5", [('kind: inhibit, for: "i in legs, j in adjacent(i)"',
+                                  'kind: inhibit, for: "i in range(5), j in adjacent(i)"')]),
     # W206 free_leg does not inhibit its contact_leg
     ("W206", "no-free-contact", [("  - " + FC + "\n", "")]),
     ("W206", "free-contact-exhibit", [(FC, FC.replace("kind: inhibit", "kind: exhibit"))]),

@@ -1,0 +1,6 @@
+# mini with: free-contact-range-5
+intent: W207
+exit: 1
+diagnostics:
+  - {code: W206, line: 16, col: 3}
+  - {code: W207, line: 21, col: 70}
