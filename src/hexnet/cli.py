@@ -225,7 +225,9 @@ def build_parser() -> argparse.ArgumentParser:
         "and check its properties: the spec's invariants and the built-ins (adjacent legs never both free, "
         "free/contact exclusive, CoG inside the support polygon, no leg recovered twice in a row, no deadlock, "
         "bounded FIFOs, bump response, every leg recovers, gait cycles, gait switching). A violation prints "
-        "the shortest sequence of events that reaches it, with the YAML location of every link involved.",
+        "the shortest sequence of events that reaches it, with the YAML location of every link involved, "
+        "and its suspects: links whose `when` was false at the decisive step and link templates that leave "
+        "out a leg the violation involves.",
         epilog="A spec with lint errors is not checked: lint's findings are printed (exit 2). --timeout and "
                "--max-memory bound the whole check (building the model, the search, the report). "
                "Exit codes: 0 every property holds, 1 some property is violated, 2 the spec cannot be loaded, "

@@ -203,7 +203,8 @@ def _involved(model: Model, prop: str, text: str, final: NetState, last: Event |
     (``active(free_leg[2])``), or for ``cog-in-support`` the legs off the ground; ``every-leg-recovers``
     and ``bump-response``: the leg in their text (and move_body); ``bounded-fifo``: the two ends of the
     link; ``gait-cycles``: raise_legs and the group it lifted; ``no-deadlock``: the legs off the ground
-    and raise_legs. For ``gait-switching`` the safety property it reports.
+    and the behaviors of the step cycle (raise_legs, move_body, lower_legs). For ``gait-switching``:
+    those of the safety property it reports.
     """
     sem = model.sem
     if prop == "gait-switching" and ": " in text:
@@ -232,7 +233,7 @@ def _involved(model: Model, prop: str, text: str, final: NetState, last: Event |
             legs |= set(last.group)
     elif prop == "no-deadlock":
         legs |= off
-        nodes |= set(sem.raisers)
+        nodes |= set(sem.raisers) | set(sem.movers) | set(sem.lowerers)  # the step cycle
     for k in list(nodes):
         leg = model.graph.nodes[k].leg
         if leg is not None:
@@ -243,11 +244,13 @@ def _involved(model: Model, prop: str, text: str, final: NetState, last: Event |
 
 
 def _prevents(model: Model, prop: str, text: str, e: int, decisive: NetState, last: Event | None,
-              after: bool) -> bool:
+              after: str | bool) -> bool:
     """Whether link ``e`` enabled at the decisive step (its sender's wish delivered: register and output
     true, the network settled on that) would have prevented the violation: the last event would not
     have been possible, or, after it, the violated invariant instance holds; for ``bump-response``
-    (``after``: the decisive state follows the bump) move_body would have been inhibited at once."""
+    (``after``: the decisive state follows the bump) move_body would have been inhibited at once; for
+    ``no-deadlock`` (``after == "stuck"``: the decisive state is the stuck one) some step of the network
+    or the robot other than a delivery would have become possible."""
     sem = model.sem
     regs, out = list(decisive.regs), list(decisive.out)
     regs[e] = out[e] = True
@@ -255,6 +258,10 @@ def _prevents(model: Model, prop: str, text: str, e: int, decisive: NetState, la
         h = sem._settle(replace(decisive, regs=tuple(regs), out=tuple(out)))
     except SemanticsError:
         return False
+    if after == "stuck":
+        # Some step of the network's own or the robot's, not a message and not the environment.
+        return any(ev.kind is not EventKind.DELIVER and not (ev.kind is EventKind.PERCEPT and ev.percept in
+                   (Percept.SLIP, Percept.CRUMBLE, Percept.BUMP)) for ev in sem.enabled(h, environment=False))
     if after:
         acts = sem.activations(h)
         return bool(sem.movers) and not any(acts[k] for k in sem.movers)
@@ -270,9 +277,6 @@ def _prevents(model: Model, prop: str, text: str, e: int, decisive: NetState, la
         return True
     if any(c.name == prop for c in model.inv.compiled):
         return not any(v.name == prop and v.text == text for v in model.inv.violations(t))
-    if prop == "no-deadlock":
-        return any(ev.kind is not EventKind.PERCEPT or ev.percept not in (Percept.SLIP, Percept.CRUMBLE, Percept.BUMP)
-                   for ev in sem.enabled(t, environment=False))
     return False
 
 
@@ -289,17 +293,21 @@ def suspects(model: Model, prop: str, text: str, decisive: NetState, last: Event
     the property is violated; the *decisive state* is the state just before it (``decisive``; the
     initial state if the path is empty). For ``bump-response`` the last event is the bump and the
     violation is that nothing answers it, so the decisive state is the one just after the bump
-    (``final``). For a liveness lasso the last event is the one closing the loop.
+    (``final``); for ``no-deadlock`` the violation is the state the last event leads to, where nothing
+    but the environment can happen, so the decisive state is that stuck state (``final``). For a
+    liveness lasso the last event is the one closing the loop.
 
     1. Links whose ``when`` was false at the decisive step: the expanded links (of the model, not
        the operator's) into the behaviors the violation involves (:func:`_involved`: the legs and
        behaviors the violated invariant instance names, every behavior of those legs), whose sender
        was active in the decisive state and whose condition, as the semantics evaluates it
        (:meth:`~hexnet.semantics.Semantics.desired`, through the same ``_View`` as every step), was
-       false there. Ranked: first those that would have prevented the violation had they been enabled
-       (:func:`_prevents`, the semantics' own step on the counterfactual state), then by how many of
-       the involved legs the link's bindings and receiver name, then in spec order; at most
-       :data:`MAX_WHEN_SUSPECTS`.
+       false there. For a violated invariant, ``no-deadlock`` and ``bump-response`` only those that
+       would have prevented it had they been enabled are kept (:func:`_prevents`, the semantics' own
+       step on that counterfactual state); for the others (liveness, ``gait-cycles``, ``bounded-fifo``)
+       the counterfactual decides only the rank. Ranked: those that would have
+       prevented it first, then by how many of the involved legs the link's bindings and receiver
+       name, then in spec order; at most :data:`MAX_WHEN_SUSPECTS`.
     2. Per-leg link templates that leave out a leg the violation involves (:func:`hexnet.compiler.leg_gaps`,
        lint W207): the links they make for other legs do not exist for that one.
     """
@@ -317,7 +325,10 @@ def suspects(model: Model, prop: str, text: str, decisive: NetState, last: Event
                            f"violation involves: the links this template makes for the other legs are missing "
                            f"for {'it' if len(hit) == 1 else 'them'}",
                            link.for_.text, _loc(link.for_.span), tuple(hit), None))
-    after = prop == "bump-response" and last is not None and last.percept is Percept.BUMP
+    inner = text.split(": ", 1)[0] if prop == "gait-switching" and ": " in text else prop
+    after: str | bool = prop == "bump-response" and last is not None and last.percept is Percept.BUMP
+    if inner == "no-deadlock":
+        after = "stuck"
     state = final if after else decisive
     acts = sem.activations(state)
     want = sem.desired(state, acts)
@@ -335,13 +346,20 @@ def suspects(model: Model, prop: str, text: str, decisive: NetState, last: Event
         prevents = _prevents(model, prop, text, e, state, last, after)
         cands.append((not prevents, -len(named & legs), e, prevents, sorted(named & legs)))
     cands.sort()
-    where = (f"just after the bump (event {n_events})" if after else
+    if after or any(c.name == inner for c in model.inv.compiled):
+        # Where the counterfactual is decided (a safety violation at the decisive step), a false `when`
+        # that would not have prevented it is not a suspect: only those that would are listed.
+        cands = [c for c in cands if c[3]]
+    where = ((f"in the stuck state after event {n_events}" if n_events else "in the stuck initial state")
+             if after == "stuck" else
+             f"just after the bump (event {n_events})" if after else
              f"in the state before event {n_events} (the decisive step)" if n_events else "in the initial state")
     for _p, _n, e, prevents, hit in cands[:MAX_WHEN_SUSPECTS]:
         edge = graph.edge(e)
         effect = ""
         if prevents:
-            effect = ("; had it held, move_body would have stopped at once" if after else
+            effect = ("; had it held, the network or the robot could have moved on" if after == "stuck" else
+                      "; had it held, move_body would have stopped at once" if after else
                       f"; had it held, event {n_events} would not have led to the violation")
         out.append(Suspect("when-false", _loc(edge.span), edge.src, edge.dst, edge.kind.value,
                            f"when \"{edge.when}\" was false {where}" + (f", on {_legs_text(hit)}" if hit else "")

@@ -148,3 +148,24 @@ def test_the_suspects_json_shape_and_that_it_still_replays(late_support):
     again, violated = replay(Model(graph, gait="wave"), data)
     assert "adjacent-never-both-free" in violated and again.suspects == cex.suspects
 
+
+
+def test_a_late_bump_reflex_names_its_when_just_after_the_bump():
+    """bump-response: the decisive state is the one just after the bump; free_leg's inhibit of move_body
+    whose `when` asks for more than the bump is the suspect."""
+    graph = hexnet.compile(hexnet.load("tests/specs/mutants/late_bump_reflex.yaml"))
+    v = check(graph, Options(properties=("bump-response",), gaits=("wave",)))
+    cex = v.properties[0].counterexample
+    leg = cex.steps[-1].event.leg
+    (s,) = cex.suspects
+    assert (s.src, s.dst, s.kind, s.would_prevent) == (f"free_leg[{leg}]", "move_body", "inhibit", True)
+    assert s.expr.startswith(f"bump({leg}) and ") and "just after the bump" in s.reason
+
+
+def test_a_missing_link_has_no_when_to_blame():
+    """no_support.yaml: nothing's `when` would have prevented the violation, so no suspect is invented."""
+    graph = hexnet.compile(hexnet.load("tests/specs/mutants/no_support.yaml"))
+    v = check(graph, Options(properties=("adjacent-never-both-free",), gaits=("wave",)))
+    cex = v.properties[0].counterexample
+    assert cex.steps and cex.suspects == () and "suspects" not in cex.format()
+    assert cex.to_json()["suspects"] == []
