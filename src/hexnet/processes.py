@@ -28,8 +28,15 @@ def alongside(fn: Callable, *args) -> Callable[[], object]:
     """:func:`start_in_child` when a second core is free to run it beside the caller, else inline."""
     if can_fork() and len(os.sched_getaffinity(0)) > 1:
         return start_in_child(fn, *args)
-    result = fn(*args)
-    return lambda: result
+    return _done(fn(*args))
+
+
+def _done(result) -> Callable[[], object]:
+    """A call returning ``result`` (work run inline), with the ``cancel`` of a child's."""
+    def wait():
+        return result
+    wait.cancel = lambda: None  # type: ignore[attr-defined]
+    return wait
 
 
 def start_in_child(fn: Callable, *args) -> Callable[[], object]:
@@ -39,8 +46,7 @@ def start_in_child(fn: Callable, *args) -> Callable[[], object]:
     :class:`ChildDied`. Inline (run now, the call returns the result) where forking is not safe.
     """
     if not can_fork():
-        result = fn(*args)
-        return lambda: result
+        return _done(fn(*args))
     ctx = multiprocessing.get_context("fork")
     reader, writer = ctx.Pipe(duplex=False)
 
@@ -88,6 +94,7 @@ def start_in_child(fn: Callable, *args) -> Callable[[], object]:
         if ok:
             return value
         raise value
+    wait.cancel = lambda: _stop(child, leader)  # type: ignore[attr-defined]  # a result no longer wanted
     return wait
 
 

@@ -208,8 +208,22 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
         wanted.remove("gait-cycles")
         notes.append("gait-cycles not checked: no declared gait is searched")
     t0 = allowance.t0
+    from hexnet.semantics import Semantics
+
+    Semantics(graph, options.mode).initial(gaits[0], quiescent=True)  # a network with no start state: said now
     # The gait-switching search is independent of the others: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options, gaits) if "gait-switching" in wanted else None
+    try:
+        return _check_gaits(graph, options, allowance, known, wanted, gaits, notes, switching)
+    except BaseException:
+        if switching is not None:
+            switching.cancel()  # a check that fails (or is interrupted) leaves no search running
+        raise
+
+
+def _check_gaits(graph: NetGraph, options: Options, allowance: Allowance, known: dict[str, str], wanted: list[str],
+                 gaits: tuple[str | None, ...], notes: list[str], switching) -> Verdict:
+    t0 = allowance.t0
     runs: list[_GaitRun] = []
     for gait in gaits:  # the budget bounds the whole check: each search gets what the ones before it left
         stored = sum(r.ex.states for r in runs)

@@ -121,5 +121,5 @@ def test_a_network_that_does_not_settle_in_sync_mode_is_exit_2_with_the_reason(c
     rc, out, err = run(capsys, "check", spec, "--mode", "sync")
     assert rc == 2 and out == ""
     assert f"{spec}: in sync mode the network does not settle" in err and "--mode async" in err
-    rc, out, _ = run(capsys, "check", spec, "--property", "free-contact-exclusive")
+    rc, out, _ = run(capsys, "check", spec, "--property", "free-contact-exclusive", "--first-violation")
     assert rc == 1 and "free-contact-exclusive" in out
