@@ -303,6 +303,10 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("--max-delay", default=None, metavar="K",
                         help="world events a message in flight may be overtaken by: a number, or 'unbounded' "
                              "(default: the spec's messages.max_delay), as for check")
+    export.add_argument("--gait", default=None, metavar="NAME",
+                        help="the gait raise_legs starts and stays in: a declared gait or 'free' (default: the "
+                             "spec's, raise_legs' gait parameter); one gait per model, no switching "
+                             "(check --backend spin searches one model per gait)")
     export.set_defaults(func=cmd_export)
 
     from hexnet.testing.fuzzcmd import add_parser as add_fuzz  # light: the campaign loads when it runs
@@ -829,7 +833,7 @@ def cmd_export(args) -> int:
     from verify.promela import export_promela
 
     try:
-        text = export_promela(graph, Options(max_delay=_max_delay(args.max_delay)))
+        text = export_promela(graph, Options(max_delay=_max_delay(args.max_delay)), gait=args.gait)
     except (_UsageExit, UsageError) as exc:  # what the export does not cover (too many legs, say): never exit 4
         print(f"hexnet export: {args.path}: {exc}", file=sys.stderr)
         return EXIT_INPUT

@@ -20,7 +20,8 @@ from verify.liveness import fair_lasso
 from verify.model import Environment, Model
 from verify.search import Allowance, Budget, BudgetSpent, Exploration, explore
 
-__all__ = ["Options", "PropertyResult", "Verdict", "check", "overall", "property_names", "BUILTIN_PROPERTIES"]
+__all__ = ["Options", "PropertyResult", "Verdict", "check", "overall", "plan", "property_names", "selected_gaits",
+           "BUILTIN_PROPERTIES"]
 
 BUILTIN_PROPERTIES = {
     "no-deadlock": "some step of the network or the robot (not only a bump or slip) is always possible",
@@ -183,8 +184,10 @@ class _GaitRun:
     groups_seen: set = field(default_factory=set)
 
 
-def _check(graph: NetGraph, options: Options) -> Verdict:
-    allowance = Allowance(options.budget)
+def plan(graph: NetGraph, options: Options) -> tuple[dict[str, str], list[str], tuple[str | None, ...], list[str]]:
+    """What a check of ``graph`` under ``options`` covers, for either backend: every property known (name ->
+    doc), the properties wanted (the gait properties dropped, with a note, where they cannot apply), the gaits
+    searched (:func:`selected_gaits`) and the notes. Raises :class:`UsageError` for an unknown name."""
     known = property_names(graph)
     wanted = list(options.properties) or list(known)
     unknown = [p for p in wanted if p not in known]
@@ -207,6 +210,21 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
             raise UsageError("gait-cycles needs a declared gait among the searched ones")
         wanted.remove("gait-cycles")
         notes.append("gait-cycles not checked: no declared gait is searched")
+    return known, wanted, gaits, notes
+
+
+def gaits_assumption(gaits: Sequence[str | None], switching: bool) -> list[str]:
+    """The assumption naming the gaits searched (none for a network without raise_legs)."""
+    if tuple(gaits) == (None,):
+        return []
+    return ["gaits searched, each from its start: " + ", ".join(str(g) for g in gaits) + (
+        "; and switching among them at every step where raise_legs may switch (before it chooses its next "
+        "group), started in the spec's gait" if switching else "")]
+
+
+def _check(graph: NetGraph, options: Options) -> Verdict:
+    allowance = Allowance(options.budget)
+    known, wanted, gaits, notes = plan(graph, options)
     t0 = allowance.t0
     # The gait-switching search is independent of the others: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options, gaits) if "gait-switching" in wanted else None
@@ -245,10 +263,7 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
         "no world event: the network settles between world events, its deliveries in every order"))
     if "every-leg-recovers" in wanted:
         assumptions += list(FAIRNESS)
-    if gaits != (None,):
-        assumptions.append("gaits searched, each from its start: " + ", ".join(gaits) + (
-            "; and switching among them at every step where raise_legs may switch (before it chooses its next "
-            "group), started in the spec's gait" if "gait-switching" in wanted else ""))
+    assumptions += gaits_assumption(gaits, "gait-switching" in wanted)
     assumptions += notes
     flying = max(sum(len(r.model.initial().net.chans[e]) for e in r.model.relevant_edges) for r in runs)
     if flying:

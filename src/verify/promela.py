@@ -9,7 +9,8 @@ Covered: async mode at any ``max_delay``: 0 (world events only while no
 relevant message is in flight), k > 0 (every message in flight carries its age,
 ``qa``: the percepts that overtook it; a percept waits while some message has
 aged k, and ages every message in flight) or unbounded; bumps and (guarded or
-unguarded) slips; the spec's gait or the free gait, without gait switching;
+unguarded) slips; one start gait per model (the spec's, or any declared gait or the free
+gait: ``translate(..., gait=...)``), without gait switching;
 reduced (sliced) or unreduced (``Options.reduce``) links; the safety properties:
 every compiled invariant instance, ``bounded-fifo`` and ``no-deadlock``, each an
 assertion; and ``bump-response``, the native definition (after a bump that finds
@@ -83,9 +84,10 @@ class PromelaModel:
     tracked: tuple[int, ...] = ()  # local FIFO index -> graph edge index
 
 
-def export_promela(graph: NetGraph, options=None) -> str:
-    """The Promela model of ``graph`` under ``options`` (a :class:`verify.check.Options`)."""
-    return translate(graph, options).text
+def export_promela(graph: NetGraph, options=None, *, gait: str | None = None) -> str:
+    """The Promela model of ``graph`` under ``options`` (a :class:`verify.check.Options`), started in ``gait``
+    (None: the spec's start gait, raise_legs' ``gait`` parameter)."""
+    return translate(graph, options, gait=gait).text
 
 
 def _options(options):
@@ -100,20 +102,30 @@ MAX_LEGS = 14
 """The widest robot the export writes: stable_tab has 2**legs entries, each a margin over the stride envelope."""
 
 
-def translate(graph: NetGraph, options=None, *, report_once: bool = True) -> PromelaModel:
-    """Translate ``graph`` under ``options``; raises :class:`UsageError` for what is not covered.
+def translate(graph: NetGraph, options=None, *, gait: str | None = None, report_once: bool = True) -> PromelaModel:
+    """Translate ``graph`` under ``options``, started in ``gait``; raises :class:`UsageError` for what is not
+    covered.
+
+    ``gait`` (a declared gait or the free gait; None: the spec's, raise_legs' ``gait`` parameter) is the gait
+    raise_legs starts and stays in: the start state is ``Model(graph, gait=gait).initial()``, and the advance
+    rule that gait's (no gait switching). ``Options.gaits`` is not read here: one model per gait
+    (``check --backend spin`` exports one for each gait it searches).
 
     ``report_once=False`` asserts every property in every state, not only at its first violation found:
     for ``pan -i``, which keeps searching for shorter trails to the same assertion (the once-only report
     flags would hide them).
     """
     options = _options(options)
+    if gait is not None:
+        from verify.check import selected_gaits
+
+        selected_gaits(graph, (gait,))  # an unknown gait, or a network without raise_legs: a UsageError
     if options.mode is not Mode.ASYNC:
         raise UsageError("the Promela export covers async mode only (sync mode: use the native backend)")
     # The model SPIN explores: the native one, with its slicing (``reduce``) but without symmetry reduction,
     # which SPIN does not do (so SPIN's state count is the native count without symmetry, plus one).
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
-                  reduce=getattr(options, "reduce", True), symmetry=False)
+                  gait=gait, reduce=getattr(options, "reduce", True), symmetry=False)
     if model.max_delay is not None and not 0 <= model.max_delay <= 255:
         raise UsageError(f"the Promela export covers max_delay 0 to 255 or unbounded, not {model.max_delay}")
     return _Writer(model, tuple(options.properties), report_once).write()
@@ -332,7 +344,7 @@ class _Writer:
              else f"{m.max_delay}: a world event only while no message in flight has been overtaken by"
                   f" {m.max_delay} world events (qa: each message's age)"))
         start_gait = self._gait()
-        w(f" * raise_legs gait: {start_gait} (no gait switching)")
+        w(f" * raise_legs gait: {start_gait}, from its start (no gait switching)")
         w(" * assumptions:")
         for a in env.assumptions():
             w(f" *   - {_c(a)}")
@@ -461,9 +473,14 @@ class _Writer:
         text = "\n".join(out) + "\n"
         return PromelaModel(text, m, self.asserts, self.props, self.groups, self.tracked)
 
+    def _gait_of(self, k: int) -> str:
+        """The gait raiser ``k`` starts and stays in: the model's start gait, or the node's ``gait`` parameter."""
+        if self.m.start_gait is not None:
+            return self.m.start_gait
+        return str(self.g.node(self.sem.node_ids[k]).param("gait", FREE_GAIT))
+
     def _gait(self) -> str:
-        names = [str(self.g.node(self.sem.node_ids[k]).param("gait", FREE_GAIT)) for k in self.raisers]
-        return ", ".join(names) or "none (no raise_legs)"
+        return ", ".join(dict.fromkeys(self._gait_of(k) for k in self.raisers)) or "none (no raise_legs)"
 
     def _settle(self, w) -> None:
         sem, L = self.sem, self.L
@@ -746,7 +763,7 @@ class _Writer:
         ``remember_last: false`` "disjoint" and "not just recovered" are dropped, as in the semantics.
         """
         r = self.raisers.index(k)
-        gait = str(self.g.node(self.sem.node_ids[k]).param("gait", FREE_GAIT))
+        gait = self._gait_of(k)
         groups = [tuple(x) for x in self.sem.gait_groups.get(gait, ())]
         remember = self.sem.remembers_last[k]  # remember_last: false, no choice avoids the group just recovered
         conds: dict[int, list[str]] = {}

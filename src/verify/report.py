@@ -15,8 +15,10 @@ def format_verdict(v: Verdict, path: str) -> str:
     unchecked = [p for p in v.properties if getattr(p, "reason", None) is not None and p.holds is None]
     said = (f"; {v.backend.upper() if v.backend == 'spin' else v.backend} did not check "
             + ", ".join(p.name for p in unchecked)) if unchecked else ""
+    searched = v.extra.get("gaits_searched") or []
+    gaits = (f"{'gait' if len(searched) == 1 else 'gaits'} {', '.join(searched)}; ") if searched else ""
     lines = [f"{path}: {v.verdict}{said}  ({v.mode}, max_delay {'unbounded' if v.max_delay is None else v.max_delay}, "
-             f"{v.backend}; {v.states} states, {v.transitions} transitions, depth {v.depth})"]
+             f"{v.backend}; {gaits}{v.states} states, {v.transitions} transitions, depth {v.depth})"]
     for p in v.properties:
         if p in unchecked:
             lines.append(f"  {p.name:<{width}}  not checked: {p.reason}")  # type: ignore[attr-defined]

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 
 from hexnet.errors import SemanticsError, UsageError
 from hexnet.graph import NetGraph
-from verify.check import Options, PropertyResult, Verdict, overall, property_names
+from verify.check import Options, PropertyResult, Verdict, _combine, gaits_assumption, overall, plan
 from verify.counterexample import build
 from verify.promela import PromelaModel, parse_trail, translate
 
@@ -107,6 +107,12 @@ def _run(cmd: list[str], cwd: str, deadline: float | None) -> subprocess.Complet
 def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str = "-O1") -> Verdict:
     """Check ``graph``'s safety properties with SPIN; a :class:`Verdict` with backend ``spin``.
 
+    The gaits searched are the native checker's (:func:`verify.check.selected_gaits` of ``options.gaits``:
+    every declared gait and the free gait by default): one model per gait, started in it (no switching),
+    compiled and searched by its own pan. Per property the verdicts combine as natively: violated in any
+    gait (with the shortest counterexample, the first searched gait's among equals), else not decided in
+    any, else holds; ``PropertyResult.gaits`` and ``coverage.gaits`` give them per gait.
+
     ``optimize`` is gcc's optimisation level for pan: ``-O1`` (the default) compiles in 2-3 s and searches
     about 1.6x faster than ``-O0``, which compiles in half the time and suits models of a few 10**4 states.
     """
@@ -114,17 +120,10 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     if spin is None or gcc is None:
         raise UsageError("--backend spin needs Debian's spin and gcc: apt-get install spin")
     t0 = time.perf_counter()
-    known = property_names(graph)
-    wanted = list(options.properties) or list(known)
-    unknown = [p for p in wanted if p not in known]
-    if unknown:
-        raise UsageError(f"unknown property {unknown[0]!r}; known: {', '.join(sorted(known))}")
+    known, wanted, gaits, notes = plan(graph, options)
     # the native checker's order: as asked (or declared), liveness and the gait properties last
     order = [p for p in wanted if p not in _LATE] + [p for p in _LATE if p in wanted]
     decided = tuple(p for p in order if p not in NOT_CHECKED)
-    pm = translate(graph, dataclasses.replace(options, properties=decided or ("no-deadlock",)))
-    phases = {"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "search_cpu_s": 0.0,
-              "replay_s": 0.0, "shortest_s": 0.0}
     budget = options.budget
     deadline = None if budget.timeout is None else t0 + budget.timeout
     depth_limit = budget.max_depth if budget.max_depth is not None else DEFAULT_DEPTH
@@ -132,14 +131,122 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     if budget.max_memory is not None:
         gcc_flags.append(f"-DMEMLIM={max(1, budget.max_memory // (1 << 20))}")
     pan_flags = [f"-m{depth_limit}", *PAN_FLAGS]
-    first = options.first_violation
-    if first:  # stop at the first error (pan's -e would ignore -c1)
+    if options.first_violation:  # stop at the first error (pan's -e would ignore -c1)
         pan_flags = [f for f in pan_flags if f not in ("-c0", "-e")] + ["-c1"]
-    stats = {"states": 0, "transitions": 0, "depth": 0}
-    findings: dict[str, tuple] = {}
-    not_shortest: list[str] = []  # violated properties whose trail the budget left depth-first
-    disagreements: list[str] = []
-    complete, stopped_by = True, None
+    runs: list[_SpinRun] = []
+    for gait in gaits:
+        if runs and deadline is not None and time.perf_counter() >= deadline:
+            break  # the time ran out between two gaits: the rest are not searched
+        run = _search_gait(graph, options, gait, decided, deadline, gcc_flags, pan_flags)
+        runs.append(run)
+        if run.stopped_by == "timeout":
+            break
+        if options.first_violation and run.findings:
+            break  # --first-violation: the gaits not searched leave the other properties undecided
+    skipped = [g for g in gaits if g not in {r.gait for r in runs}]
+    if skipped:
+        notes.append(f"the {', '.join(map(str, skipped))} gait(s) were not searched")
+    searched = [r.gait for r in runs]
+    declared = {g.name for g in graph.gaits}
+    results: list[PropertyResult] = []
+    disagreements = [f"{r.gait} gait: {d}" if r.gait is not None else d for r in runs for d in r.disagreements]
+    for name in order:
+        if name in NOT_CHECKED:  # per gait as natively: liveness in each, gait-cycles in each declared gait
+            per_gait = {} if gaits == (None,) or name == "gait-switching" else {
+                str(g): None for g in searched if name != "gait-cycles" or g in declared}
+            results.append(NotChecked(name, None, known[name], None, per_gait, reason=NOT_CHECKED[name]))
+            continue
+        per = [(r.gait, r.result(name, known[name], disagreements)) for r in runs]
+        combined = _combine(name, known[name], per)
+        if skipped and combined.holds:
+            combined = dataclasses.replace(combined, holds=None)
+        results.append(combined)
+    verdict = overall(results)
+    model = runs[0].pm.model
+    complete = all(r.complete for r in runs) and not skipped
+    first_open = next((r for r in runs if not r.complete), None)
+    stopped_by = first_open.stopped_by if first_open else "timeout" if skipped else None
+    by_name = {p.name: p for p in results}
+    per_gait = {str(r.gait): {"states": r.stats["states"], "transitions": r.stats["transitions"],
+                              "depth": r.stats["depth"], "complete": r.complete,
+                              "verdict": overall([_in_gait(by_name[p], r.gait) for p in order]),
+                              "properties": {p: _in_gait(by_name[p], r.gait).holds for p in order
+                                             if p in decided or str(r.gait) in by_name[p].gaits},
+                              "seconds": round(r.seconds, 3)} for r in runs}
+    coverage = {"complete": complete, "stopped_by": stopped_by, "frontier": 0,
+                "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
+                "bytes_per_state": max((r.stats.get("vector", 0) for r in runs), default=0),
+                "reduced": options.reduce, "gaits": per_gait}
+    phases = {k: round(sum(r.phases.get(k, 0.0) for r in runs), 3)
+              for k in ("export_s", "compile_s", "search_s", "search_cpu_s", "replay_s", "shortest_s")}
+    extra: dict = {"spin": {"spin_flags": list(SPIN_FLAGS), "gcc_flags": gcc_flags, "pan_flags": pan_flags,
+                            "not_checked": {p: NOT_CHECKED[p] for p in order if p in NOT_CHECKED}},
+                   "gaits_searched": [g for g in gaits if g is not None],
+                   "assumed": {"max_delay": model.max_delay, "environment": model.environment.name(),
+                               "fairness": None}}
+    not_shortest = [f"{p} ({r.gait} gait)" if r.gait is not None else p for r in runs for p in r.not_shortest]
+    if not_shortest:
+        extra["spin"]["not_shortest"] = not_shortest
+    if disagreements:
+        extra["spin"]["disagreements"] = disagreements
+    assumptions = _assumptions(model) + gaits_assumption(gaits, False)
+    if gaits != (None,) and len(gaits) > 1:
+        assumptions[-1] += " (one SPIN model per gait; switching among them is not in the export)"
+    assumptions += notes
+    return SpinVerdict(verdict, results, sum(r.stats["states"] for r in runs),
+                       sum(r.stats["transitions"] for r in runs), max(r.stats["depth"] for r in runs),
+                       options.mode.value, model.max_delay, "spin", assumptions, {}, coverage,
+                       time.perf_counter() - t0, extra, phases=phases)
+
+
+def _in_gait(p: PropertyResult, gait: str | None) -> PropertyResult:
+    """``p``'s verdict in ``gait``'s search alone (its overall verdict where no gait applies)."""
+    if gait is None or str(gait) not in p.gaits:
+        return p
+    return dataclasses.replace(p, holds=p.gaits[str(gait)])
+
+
+@dataclass
+class _SpinRun:
+    """One gait's model and pan's search of it: the statistics and, per violated property, its trail."""
+
+    gait: str | None
+    pm: PromelaModel
+    stats: dict = field(default_factory=lambda: {"states": 0, "transitions": 0, "depth": 0})
+    findings: dict[str, tuple] = field(default_factory=dict)
+    complete: bool = True
+    stopped_by: str | None = None
+    not_shortest: list[str] = field(default_factory=list)  # violated properties whose trail stayed depth-first
+    disagreements: list[str] = field(default_factory=list)
+    phases: dict[str, float] = field(default_factory=dict)
+    seconds: float = 0.0
+
+    def result(self, name: str, doc: str, disagreements: list[str]) -> PropertyResult:
+        """``name``'s verdict in this gait: violated (with the trail, rebuilt natively), holds, or not decided."""
+        f = self.findings.get(name)
+        if f is None:
+            return PropertyResult(name, True if self.complete else None, doc)
+        events, text, detail = f
+        try:
+            cex = build(self.pm.model, events, name, text, detail)
+        except SemanticsError as exc:
+            where = f" ({self.gait} gait)" if self.gait is not None else ""
+            disagreements.append(f"{name}{where}: SPIN's trail does not replay in the native model: {exc}")
+            cex = None
+        return PropertyResult(name, False, doc, cex)
+
+
+def _search_gait(graph: NetGraph, options: Options, gait: str | None, decided: tuple[str, ...],
+                 deadline: float | None, gcc_flags: list[str], pan_flags: list[str]) -> _SpinRun:
+    """Export the model started in ``gait``, compile it and search it with pan; shorten each trail found."""
+    spin, gcc = shutil.which("spin") or "spin", shutil.which("gcc") or "gcc"
+    t0 = time.perf_counter()
+    pm = translate(graph, dataclasses.replace(options, properties=decided or ("no-deadlock",)), gait=gait)
+    run = _SpinRun(gait, pm)
+    phases = run.phases
+    phases.update({"export_s": time.perf_counter() - t0, "compile_s": 0.0, "search_s": 0.0, "search_cpu_s": 0.0,
+                   "replay_s": 0.0, "shortest_s": 0.0})
+    first = options.first_violation
     with tempfile.TemporaryDirectory(prefix="hexnet-spin-") as tmp:
         try:
             if not decided:  # nothing SPIN decides was asked for: do not run it
@@ -163,74 +270,46 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
                 done = resource.getrusage(resource.RUSAGE_CHILDREN)  # pan's own CPU time, whatever the load
                 phases["search_cpu_s"] = (done.ru_utime + done.ru_stime) - (used.ru_utime + used.ru_stime)
             out = r.stdout + r.stderr
-            stats = _stats(out)
+            run.stats = _stats(out)
             if "max search depth too small" in out:
-                complete, stopped_by = False, "depth"
+                run.complete, run.stopped_by = False, "depth"
             if "out of memory" in out or "reached -DMEMLIM" in out:
-                complete, stopped_by = False, "max-memory"
+                run.complete, run.stopped_by = False, "max-memory"
             t = time.perf_counter()
             depths: dict[str, int] = {}
             for number, kind, assertion, at in _errors(out):
                 if kind != "assertion" or assertion is None:
-                    disagreements.append(f"pan error {number} names no assertion of the model")
+                    run.disagreements.append(f"pan error {number} names no assertion of the model")
                     continue
                 trail = _run([spin, "-DREPLAY", "-t" if first else f"-t{number}", "model.pml"], tmp, deadline)
                 prop = pm.asserts[assertion][0]
-                if prop not in findings:
-                    findings[prop] = _finding(graph, pm, assertion, trail.stdout)
+                if prop not in run.findings:
+                    run.findings[prop] = _finding(graph, pm, assertion, trail.stdout)
                     depths[prop] = at
             phases["replay_s"] = time.perf_counter() - t
             t = time.perf_counter()
-            if options.first_violation:  # asked for the first trail: shortening would search the whole space below it
-                not_shortest = list(depths)
+            if first:  # asked for the first trail: shortening would search the whole space below it
+                run.not_shortest = list(depths)
             else:
                 try:
                     for k, (prop, at) in enumerate(depths.items()):  # a shortest trail per violated property
                         flags = [*gcc_flags, *SHORTEST_GCC_FLAGS]
-                        short = _shortest(graph, options, prop, at, os.path.join(tmp, f"shortest{k}"), deadline,
-                                          flags)
+                        short = _shortest(graph, options, gait, prop, at, os.path.join(tmp, f"shortest{k}"),
+                                          deadline, flags)
                         if short is None:
-                            disagreements.append(f"{prop}: pan -i found no trail within the depth of the first one")
+                            run.disagreements.append(f"{prop}: pan -i found no trail within the depth of the first one")
                         else:
-                            findings[prop] = short
+                            run.findings[prop] = short
                             depths[prop] = -1  # shortened
                 except _Timeout:  # the verdicts stand; the trails not shortened yet are the depth-first ones
-                    not_shortest = [prop for prop, at in depths.items() if at >= 0]
+                    run.not_shortest = [prop for prop, at in depths.items() if at >= 0]
             phases["shortest_s"] = time.perf_counter() - t
         except _Timeout:
-            complete, stopped_by = False, "timeout"
+            run.complete, run.stopped_by = False, "timeout"
         except _Nothing:
             pass
-    results: list[PropertyResult] = []
-    for name in order:
-        if name in NOT_CHECKED:
-            results.append(NotChecked(name, None, known[name], reason=NOT_CHECKED[name]))
-            continue
-        f = findings.get(name)
-        if f is None:
-            results.append(PropertyResult(name, True if complete else None, known[name]))
-            continue
-        events, text, detail = f
-        try:
-            cex = build(pm.model, events, name, text, detail)
-        except SemanticsError as exc:
-            disagreements.append(f"{name}: SPIN's trail does not replay in the native model: {exc}")
-            cex = None
-        results.append(PropertyResult(name, False, known[name], cex))
-    verdict = overall(results)
-    model = pm.model
-    coverage = {"complete": complete, "stopped_by": stopped_by, "frontier": 0,
-                "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
-                "bytes_per_state": stats.get("vector")}
-    extra: dict = {"spin": {"spin_flags": list(SPIN_FLAGS), "gcc_flags": gcc_flags, "pan_flags": pan_flags,
-                            "not_checked": {p: NOT_CHECKED[p] for p in order if p in NOT_CHECKED}}}
-    if not_shortest:
-        extra["spin"]["not_shortest"] = not_shortest
-    if disagreements:
-        extra["spin"]["disagreements"] = disagreements
-    return SpinVerdict(verdict, results, stats["states"], stats["transitions"], stats["depth"], options.mode.value,
-                       model.max_delay, "spin", _assumptions(model), {}, coverage, time.perf_counter() - t0, extra,
-                       phases={k: round(v, 3) for k, v in phases.items()})
+    run.seconds = time.perf_counter() - t0
+    return run
 
 
 def _finding(graph: NetGraph, pm: PromelaModel, assertion: int, replayed: str) -> tuple:
@@ -245,15 +324,15 @@ def _finding(graph: NetGraph, pm: PromelaModel, assertion: int, replayed: str) -
     return events, text, detail
 
 
-def _shortest(graph: NetGraph, options: Options, prop: str, depth: int, tmp: str, deadline: float | None,
-              gcc_flags: list[str]) -> tuple | None:
+def _shortest(graph: NetGraph, options: Options, gait: str | None, prop: str, depth: int, tmp: str,
+              deadline: float | None, gcc_flags: list[str]) -> tuple | None:
     """A shortest trail violating ``prop`` (``depth``: pan's depth of a known one), as :func:`_finding`'s tuple.
 
     The model asserts ``prop`` alone, in every state (no once-only report flags, which would hide the shorter
     violations ``pan -i`` looks for); None if pan found none, which cannot happen when ``depth`` is right.
     """
     spin, gcc = shutil.which("spin") or "spin", shutil.which("gcc") or "gcc"
-    pm = translate(graph, dataclasses.replace(options, properties=(prop,)), report_once=False)
+    pm = translate(graph, dataclasses.replace(options, properties=(prop,)), gait=gait, report_once=False)
     os.mkdir(tmp)
     with open(os.path.join(tmp, "model.pml"), "w", encoding="utf-8") as fh:
         fh.write(pm.text)

@@ -54,31 +54,44 @@ def _spin(graph, options):
     return check_spin(graph, options, optimize=OPT)
 
 
-def _unsymmetric_states(graph, options: Options) -> int:
-    """The native state count without symmetry reduction, which is what SPIN explores."""
+def _unsymmetric_states(graph, options: Options, gait) -> int:
+    """The native state count of ``gait``'s search without symmetry reduction, which is what SPIN explores."""
     model = Model(graph, options.mode, environment=options.environment, max_delay=options.max_delay,
-                  reduce=options.reduce, symmetry=False)
+                  gait=gait, reduce=options.reduce, symmetry=False)
     return explore(model, options.budget).states
 
 
 def assert_agree(graph, props: tuple[str, ...], **options_) -> tuple:
+    """Both backends search the same gaits (every declared gait and the free gait unless ``gaits`` is given),
+    one model per gait, and agree per property and per gait: the verdicts, each gait's state count (SPIN's is
+    the native one without symmetry, plus its start state), and the counterexample's gait and length."""
     options = Options(properties=props, **options_)
     native = check(graph, options)
     spin = _spin(graph, options)
     assert spin.backend == "spin"
     assert "disagreements" not in spin.extra["spin"], spin.extra["spin"]["disagreements"]
     assert {p.name: p.holds for p in spin.properties} == {p.name: p.holds for p in native.properties}
+    assert {p.name: p.gaits for p in spin.properties} == {p.name: p.gaits for p in native.properties}
     assert spin.verdict == native.verdict and spin.exit_code == native.exit_code
+    assert spin.extra["gaits_searched"] == native.extra["gaits_searched"]
+    assert list(spin.coverage["gaits"]) == list(native.coverage["gaits"])  # the same gaits, in the same order
     symmetric = (native.coverage.get("symmetry") or {}).get("used", False)
-    expected_states = _unsymmetric_states(graph, options) if symmetric else native.states
-    assert spin.states == expected_states + 1  # SPIN also stores the state before init's first step
-    model = Model(graph, environment=options.environment, max_delay=options.max_delay, reduce=options.reduce,
-                  symmetry=False)
-    lengths = {p.name: len(p.counterexample.steps) for p in native.properties if p.counterexample is not None}
+    for gait, cov in native.coverage["gaits"].items():
+        g = None if gait == "None" else gait
+        expected = _unsymmetric_states(graph, options, g) if symmetric else cov["states"]
+        assert spin.coverage["gaits"][gait]["states"] == expected + 1, gait  # SPIN also stores init's first state
+        assert spin.coverage["gaits"][gait]["properties"] == cov["properties"], gait
+        assert spin.coverage["gaits"][gait]["verdict"] == cov["verdict"], gait
+    assert spin.states == sum(c["states"] for c in spin.coverage["gaits"].values())
+    lengths = {p.name: (p.gait, len(p.counterexample.steps)) for p in native.properties
+               if p.counterexample is not None}
     for p in spin.properties:
         if p.holds is False:
+            model = Model(graph, environment=options.environment, max_delay=options.max_delay,
+                          reduce=options.reduce, symmetry=False, gait=p.gait)
             assert_replays(model, p)
-            assert len(p.counterexample.steps) == lengths[p.name], p.name  # both shortest
+            assert (p.gait, len(p.counterexample.steps)) == lengths[p.name], p.name  # both shortest, same gait
+            assert p.counterexample.gait == p.gait
     return native, spin
 
 
@@ -173,12 +186,15 @@ def test_a_budget_spent_while_shortening_keeps_the_verdicts(monkeypatch):
     graph = hexnet.compile(hexnet.load(MUTANTS / "no_support.yaml"))
     options = Options(properties=SAFETY)
     v = _spin(graph, options)
-    assert v.coverage["complete"] and v.extra["spin"]["not_shortest"] == ["adjacent-never-both-free", "cog-in-support"]
-    assert {p.name: p.holds for p in v.properties} == {p.name: p.holds for p in check(graph, options).properties}
-    model = Model(graph, symmetry=False)
+    native = check(graph, options)
+    violated = [g for g, c in native.coverage["gaits"].items() if c["verdict"] == "violated"]
+    assert violated == ["wave", "tetrapod"]  # the gaits searched after a spent shortening are still searched
+    assert v.coverage["complete"] and v.extra["spin"]["not_shortest"] == [
+        f"{p} ({g} gait)" for g in violated for p in ("adjacent-never-both-free", "cog-in-support")]
+    assert {p.name: (p.holds, p.gaits) for p in v.properties} == {p.name: (p.holds, p.gaits) for p in native.properties}
     for p in v.properties:
         if p.holds is False:
-            assert_replays(model, p)
+            assert_replays(Model(graph, symmetry=False, gait=p.gait), p)
 
 
 @pytest.mark.parametrize("path", ["spec/hexapod.yaml", "tests/specs/mutants/no_bump_reflex.yaml",
