@@ -5,7 +5,14 @@ Every property the native checker would report is reported, in its order: the in
 ``gait-cycles`` and ``gait-switching``, which the export does not cover, as :class:`NotChecked`
 (``holds`` None, with a reason), so the verdict is then at best "inconclusive" (exit 3), never "holds".
 
-The model (:mod:`verify.promela`) is compiled and searched exhaustively (depth
+Gaits: the native checker's (``verify.check.selected_gaits`` of ``Options.gaits``: every declared gait and
+the free gait by default). Each is exported as its own model, started in that gait (raise_legs' initial
+memory is ``Model(graph, gait=g).initial()``'s) and staying in it, and searched by its own pan; per property
+the verdicts combine as natively (violated in any gait, with the shortest trail among them; else not decided
+in any; else holds) and are reported per gait (``PropertyResult.gaits``, ``coverage.gaits``). Switching
+among the gaits is not in the export: ``gait-switching`` is not checked.
+
+Per gait, the model (:mod:`verify.promela`) is compiled and searched exhaustively (depth
 first; ``spin -o2`` keeps write-only variables and the model is one process, so
 its stored states are exactly the native checker's without symmetry reduction,
 plus SPIN's start state, whichever properties are selected). ``pan -c0 -e`` keeps
@@ -24,8 +31,9 @@ refuses the model's ``hidden`` scratch variables and report flags.) With
 shortening searches all of the space below its depth, which on an unbounded-delay
 model is the very search ``first_violation`` is there to avoid.
 
-Budgets: ``timeout`` bounds the whole run (then every undecided property is
-``None``); ``max_memory`` becomes pan's ``-DMEMLIM``; ``max_depth`` its ``-m``;
+Budgets: ``timeout`` bounds the whole run over every gait (then every undecided property is
+``None``, and the gaits not reached are named); ``max_memory`` becomes each pan's ``-DMEMLIM``;
+``max_depth`` its ``-m``;
 ``max_states`` has no pan equivalent and is ignored.
 """
 
@@ -166,13 +174,13 @@ def check_spin(graph: NetGraph, options: Options = Options(), *, optimize: str =
     complete = all(r.complete for r in runs) and not skipped
     first_open = next((r for r in runs if not r.complete), None)
     stopped_by = first_open.stopped_by if first_open else "timeout" if skipped else None
-    by_name = {p.name: p for p in results}
-    per_gait = {str(r.gait): {"states": r.stats["states"], "transitions": r.stats["transitions"],
-                              "depth": r.stats["depth"], "complete": r.complete,
-                              "verdict": overall([_in_gait(by_name[p], r.gait) for p in order]),
-                              "properties": {p: _in_gait(by_name[p], r.gait).holds for p in order
-                                             if p in decided or str(r.gait) in by_name[p].gaits},
-                              "seconds": round(r.seconds, 3)} for r in runs}
+    per_gait = {}
+    for r in runs:  # as natively: each gait's search, with the properties it reports (gait-cycles: declared gaits)
+        mine = [_in_gait(p, r.gait) for p in results
+                if r.gait is None or p.name in decided or str(r.gait) in p.gaits]
+        per_gait[str(r.gait)] = {"states": r.stats["states"], "transitions": r.stats["transitions"],
+                                 "depth": r.stats["depth"], "complete": r.complete, "verdict": overall(mine),
+                                 "properties": {p.name: p.holds for p in mine}, "seconds": round(r.seconds, 3)}
     coverage = {"complete": complete, "stopped_by": stopped_by, "frontier": 0,
                 "relevant_links": len(model.relevant_edges), "sliced_links": len(model.sliced_edges),
                 "bytes_per_state": max((r.stats.get("vector", 0) for r in runs), default=0),

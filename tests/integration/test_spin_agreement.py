@@ -2,7 +2,9 @@
 
 SPIN decides the safety properties (every invariant, ``bounded-fifo`` and ``no-deadlock`` in the native
 sense: some event other than a bump or a slip is possible) on the exported Promela model; the native
-checker decides them on ``hexnet.semantics``. Per model, pan is compiled once and searches all of them.
+checker decides them on ``hexnet.semantics``. Both search the same gaits, each from its start (every declared
+gait and the free gait by default, ``Options.gaits`` otherwise): SPIN one model per gait, each compiled once
+and searched for all of them. Verdicts, state counts and counterexamples are compared per gait.
 Beyond verdicts, SPIN's stored states must be exactly the native checker's without symmetry reduction
 (SPIN has none) plus SPIN's own start state, and every SPIN trail must replay in the native model to a
 state that violates its property and be a shortest one: as long as the native counterexample, which
@@ -29,7 +31,7 @@ from hypothesis import strategies as st
 
 import hexnet
 from hexnet.testing.strategies import small_spec_documents, to_yaml
-from verify.check import Options, check
+from verify.check import Options, check, selected_gaits
 from verify.counterexample import replay
 from verify.model import Environment, Model
 from verify.promela import COVERED_BUILTINS
@@ -125,10 +127,26 @@ def test_backends_agree_on_the_shipped_specs(path):
     assert native.verdict == "holds"
 
 
+LARGE = {"arbitration_exhibit"}
+"""Mutants compared in their start gait alone in make test (every gait under HEXNET_SOAK)."""
+
+
+def start_gait(graph) -> str:
+    """The gait raise_legs starts in by default (its ``gait`` parameter)."""
+    from hexnet.vocabulary import FREE_GAIT
+
+    return next(str(n.param("gait", FREE_GAIT)) for n in graph.nodes if n.kind == "raise_legs")
+
+
 @pytest.mark.parametrize("name", sorted(p.stem for p in MUTANTS.glob("*.yaml")))  # every mutant file
 def test_backends_agree_on_every_mutant(name):
+    """Per gait: in make test the mutant's start gait and the free gait (a declared gait's model and the free
+    gait's; arbitration_exhibit, which never rests, its start gait only: 24,576 states and 11 s natively per
+    gait here); under HEXNET_SOAK every gait (arbitration_exhibit's tripod gait alone is 884,736 states,
+    about 3 min natively)."""
     graph = hexnet.compile(hexnet.load(MUTANTS / f"{name}.yaml"))
-    native, spin = assert_agree(graph, SAFETY)
+    gaits = () if SOAK else (start_gait(graph),) if name in LARGE else tuple(dict.fromkeys((start_gait(graph), "free")))
+    native, spin = assert_agree(graph, SAFETY, gaits=gaits)
     expected = EXPECTED.get(name)  # test_check_mutants.py checks every mutant has one
     if expected in SAFETY:  # the seeded bug is caught by both, with the same property
         assert {p.name: p.holds for p in spin.properties}[expected] is False
@@ -156,17 +174,22 @@ LIMIT = 5_000  # states: larger random networks are drawn again
 def test_backends_agree_on_random_small_networks(config, data):
     """Random networks of 2 to 8 legs, bounded past 3 (``small_spec_documents``; every pair of legs adjacent
     where footholds give way): delivery bounded (max_delay 0, 1, 2) or not, four environments, sliced or not;
-    8 configurations x 3 networks (x 38 under HEXNET_SOAK), each compared complete."""
+    8 configurations x 3 networks (x 38 under HEXNET_SOAK), each compared complete. Each network is compared in
+    one gait drawn among its gaits (wave, grouped, free: one pan compile per gait), under HEXNET_SOAK in every
+    gait at once (the default search)."""
     delay, environment, reduce = CONFIGS[config]
     doc = data.draw(small_spec_documents(2, 8, slips=environment.slips), label="spec")
     graph = hexnet.compile(hexnet.loads(to_yaml(doc), "<random>"))
     names = {i.name for i in Model(graph).inv.declared}
     props = tuple(p for p in SAFETY if p in names or p in COVERED_BUILTINS)
+    every = selected_gaits(graph)
+    gaits = () if SOAK or every == (None,) else (data.draw(st.sampled_from(every), label="gait"),)
     small = check(graph, Options(properties=props, max_delay=delay, environment=environment, reduce=reduce,
-                                 budget=Budget(max_states=LIMIT)))
+                                 gaits=gaits, budget=Budget(max_states=LIMIT)))
     assume(small.coverage["complete"])  # hypothesis draws another: 30 networks are compared, each complete
-    native, spin = assert_agree(graph, props, max_delay=delay, environment=environment, reduce=reduce)
+    native, spin = assert_agree(graph, props, max_delay=delay, environment=environment, reduce=reduce, gaits=gaits)
     event(config)
+    event(f"gaits {', '.join(native.extra['gaits_searched']) or 'none'}")
     event(f"{graph.legs} legs")
     event(f"verdict {native.verdict}, {'<100' if native.states < 100 else '<1000' if native.states < 1000 else '>=1000'} "
           "states")
@@ -205,5 +228,6 @@ def test_backends_agree_on_bump_response_at_larger_response_bounds(path, bound):
     text = pathlib.Path(path).read_text(encoding="utf-8").replace("response_bound: 1", f"response_bound: {bound}")
     assert f"response_bound: {bound}" in text
     graph = hexnet.compile(hexnet.loads(text, path))
-    native, spin = assert_agree(graph, ("bump-response",))
+    # probe() does not depend on the gait: its start gait (every gait under HEXNET_SOAK)
+    native, spin = assert_agree(graph, ("bump-response",), gaits=() if SOAK else (start_gait(graph),))
     assert native.properties[0].holds is path.startswith("spec/")

@@ -55,6 +55,9 @@ def test_cli_spin_text_headline_names_what_spin_did_not_check(capsys):
         assert name in head
         assert any(line.split()[:3] == [name, "not", "checked:"] for line in out.splitlines())
     assert "holds  (" not in head
+    assert "spin; gaits wave, tetrapod, tripod, free; " in head  # the gaits searched, as natively
+    gaits = "gaits searched, each from its start: wave, tetrapod, tripod, free"
+    assert any(line.strip().startswith(f"- {gaits} (one SPIN model per gait") for line in out.splitlines())
 
 
 @needs_spin
@@ -71,11 +74,20 @@ def test_cli_spin_json_has_every_property_with_null_and_a_reason(capsys):
     names = list(property_names(g))
     late = ["every-leg-recovers", "gait-cycles", "gait-switching"]
     assert [p["name"] for p in data["properties"]] == [n for n in names if n not in late] + late
+    every = ["wave", "tetrapod", "tripod", "free"]
     for p in data["properties"]:
         if p["name"] in NOT_CHECKED:
             assert p["holds"] is None and p["not_checked"] is True and p["reason"]
         else:
             assert p["holds"] is True and "not_checked" not in p
+            assert p["gaits"] == {g: True for g in every}, p["name"]  # per gait, as natively
+    by = {p["name"]: p for p in data["properties"]}
+    assert by["every-leg-recovers"]["gaits"] == {g: None for g in every}
+    assert by["gait-cycles"]["gaits"] == {g: None for g in every if g != "free"} and by["gait-switching"]["gaits"] == {}
+    assert data["gaits_searched"] == every and set(data["coverage"]["gaits"]) == set(every)  # (JSON keys sorted)
+    for g, cov in data["coverage"]["gaits"].items():
+        assert cov["states"] > 0 and cov["complete"] and cov["verdict"] == "inconclusive", g
+    assert data["states"] == sum(c["states"] for c in data["coverage"]["gaits"].values())
 
 
 @needs_spin
@@ -107,3 +119,26 @@ def test_cli_export_promela_max_delay_from_the_spec_and_bad_values(capsys, tmp_p
     assert rc == 0 and "max_delay 1:" in out, err
     rc, _, err = run(capsys, "export", "promela", "spec/hexapod.yaml", "--max-delay", "-1")
     assert rc == 2 and "--max-delay" in err
+
+
+@needs_spin
+def test_cli_spin_gait_restricts_the_search_as_natively(capsys):
+    """--gait with --backend spin: only that gait's model; gait-switching needs two and is then not reported."""
+    rc, out, _ = run(capsys, "check", "tests/specs/mutants/no_support.yaml", "--backend", "spin", "--format", "json",
+                     "--gait", "tetrapod", "--property", "adjacent-never-both-free")
+    data = json.loads(out)
+    assert rc == 1 and data["gaits_searched"] == ["tetrapod"] and list(data["coverage"]["gaits"]) == ["tetrapod"]
+    p = data["properties"][0]
+    assert p["holds"] is False and p["gaits"] == {"tetrapod": False} and p["counterexample_gait"] == "tetrapod"
+    assert p["counterexample"]["gait"] == "tetrapod"
+    rc, _, err = run(capsys, "check", "spec/hexapod.yaml", "--backend", "spin", "--gait", "trypod")
+    assert rc == 2 and "unknown gait 'trypod'" in err
+
+
+def test_cli_export_promela_gait(capsys, tmp_path):
+    rc, out, err = run(capsys, "export", "promela", "spec/hexapod.yaml", "--gait", "tripod")
+    assert rc == 0 and "raise_legs gait: tripod, from its start" in out, err
+    rc, out, _ = run(capsys, "export", "promela", "spec/hexapod.yaml")
+    assert rc == 0 and "raise_legs gait: wave, from its start" in out  # the spec's, as before
+    rc, _, err = run(capsys, "export", "promela", "spec/hexapod.yaml", "--gait", "trypod")
+    assert rc == 2 and "unknown gait 'trypod'" in err

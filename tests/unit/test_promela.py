@@ -90,8 +90,11 @@ def test_spin_unbounded_delay_violation_replays_natively():
     options = Options(properties=("free-contact-exclusive",), max_delay=None, first_violation=True)
     spin = check_spin(g, options)
     assert spin.verdict == "violated" and spin.max_delay is None
-    assert spin.extra["spin"]["not_shortest"] == ["free-contact-exclusive"]  # left as found: not searched below
-    assert_replays(Model(g, max_delay=None), spin.properties[0])
+    # left as found: not searched below; the first gait searched (the spec's) stops the search
+    assert spin.extra["spin"]["not_shortest"] == ["free-contact-exclusive (wave gait)"]
+    assert spin.properties[0].gait == "wave" and list(spin.coverage["gaits"]) == ["wave"]
+    assert "the tetrapod, tripod, free gait(s) were not searched" in spin.assumptions
+    assert_replays(Model(g, max_delay=None, gait="wave"), spin.properties[0])
 
 
 @needs_spin
@@ -135,10 +138,13 @@ def test_one_property_explores_the_same_states():
     from verify.spin import check_spin
 
     g = graph("spec/hexapod.yaml")
-    states = explore(Model(g, symmetry=False)).states
+    gaits = ("wave", "free")
+    states = {gait: explore(Model(g, symmetry=False, gait=gait)).states for gait in gaits}
     for prop in ("cog-in-support", "no-deadlock"):
-        v = check_spin(g, Options(properties=(prop,)), optimize="-O0")
-        assert v.verdict == "holds" and v.states == states + 1, prop
+        v = check_spin(g, Options(properties=(prop,), gaits=gaits), optimize="-O0")
+        assert v.verdict == "holds", prop
+        assert {gait: c["states"] for gait, c in v.coverage["gaits"].items()} == {
+            gait: n + 1 for gait, n in states.items()}, prop
 
 
 @needs_spin
@@ -151,7 +157,8 @@ def test_spin_reports_export_compile_and_search_time():
     assert {"seconds", "export_s", "compile_s", "search_s", "replay_s"} <= set(timing)
     assert timing["compile_s"] > 0 and timing["search_s"] > 0 and timing["replay_s"] > 0
     assert v.extra["spin"]["spin_flags"] == ["-a", "-o2"] and "-O0" in v.extra["spin"]["gcc_flags"]
-    assert_replays(Model(graph("tests/specs/mutants/no_support.yaml"), symmetry=False), v.properties[0])
+    assert_replays(Model(graph("tests/specs/mutants/no_support.yaml"), symmetry=False, gait=v.properties[0].gait),
+                   v.properties[0])
 
 
 @needs_spin
@@ -166,3 +173,20 @@ def test_spin_compiles_and_searches_the_max_delay_1_export(tmp_path):
     r = subprocess.run(["./pan", "-m40", "-E", "-n", "-c1"], cwd=tmp_path, capture_output=True, text=True, check=False)
     assert "states, stored" in r.stdout, r.stdout + r.stderr
     assert "syntax error" not in r.stdout + r.stderr
+
+
+def test_export_starts_in_the_gait_asked_for():
+    """One model per start gait: raise_legs' initial memory is Model(graph, gait=g).initial()'s, and the
+    default is the spec's gait (raise_legs' gait parameter)."""
+    from verify.promela import _mask
+
+    g = graph("spec/hexapod.yaml")
+    assert export_promela(g) == export_promela(g, gait="wave")
+    for gait in ("wave", "tetrapod", "tripod", "free"):
+        text = export_promela(g, gait=gait)
+        assert f"raise_legs gait: {gait}, from its start" in text
+        mem = Model(g, gait=gait).initial().net.mem[Model(g).sem.raisers[0]]
+        assert f"rl_grp[0] = {_mask(mem.group)};" in text
+    assert export_promela(g, gait="tripod") != export_promela(g, gait="wave")
+    with pytest.raises(UsageError, match="unknown gait 'trypod'"):
+        export_promela(g, gait="trypod")
