@@ -261,8 +261,9 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--max-depth", type=int, default=None, metavar="D", help="stop at depth D (exit 3)")
     check.add_argument("--format", choices=["text", "json"], default="text", help="output format (default text)")
     check.add_argument("--backend", choices=["native", "spin"], default="native",
-                       help="native (default) or spin (exports Promela and runs Debian's spin; what SPIN does not "
-                            "decide, every-leg-recovers and the gait properties, is 'not checked': exit 3)")
+                       help="native (default) or spin (exports Promela and runs Debian's spin, one model per gait "
+                            "searched, the same gaits as native; what SPIN does not decide, every-leg-recovers "
+                            "and the gait properties, is 'not checked': exit 3)")
     check.add_argument("--trace-out", metavar="FILE",
                        help="save the first counterexample as JSON (replay it with 'hexnet replay FILE')")
     check.add_argument("--trace-plot", metavar="FILE", help="draw the first counterexample as a basogram (.png/.svg)")
