@@ -263,8 +263,9 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--max-depth", type=int, default=None, metavar="D", help="stop at depth D (exit 3)")
     check.add_argument("--format", choices=["text", "json"], default="text", help="output format (default text)")
     check.add_argument("--backend", choices=["native", "spin"], default="native",
-                       help="native (default) or spin (exports Promela and runs Debian's spin; what SPIN does not "
-                            "decide, every-leg-recovers and the gait properties, is 'not checked': exit 3)")
+                       help="native (default) or spin (exports Promela and runs Debian's spin, one model per gait "
+                            "searched, the same gaits as native; what SPIN does not decide, every-leg-recovers "
+                            "and the gait properties, is 'not checked': exit 3)")
     check.add_argument("--trace-out", metavar="FILE",
                        help="save the first counterexample as JSON (replay it with 'hexnet replay FILE')")
     check.add_argument("--trace-plot", metavar="FILE", help="draw the first counterexample as a basogram (.png/.svg)")
@@ -305,6 +306,10 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("--max-delay", default=None, metavar="K",
                         help="world events a message in flight may be overtaken by: a number, or 'unbounded' "
                              "(default: the spec's messages.max_delay), as for check")
+    export.add_argument("--gait", default=None, metavar="NAME",
+                        help="the gait raise_legs starts and stays in: a declared gait or 'free' (default: the "
+                             "spec's, raise_legs' gait parameter); one gait per model, no switching "
+                             "(check --backend spin searches one model per gait)")
     export.set_defaults(func=cmd_export)
 
     from hexnet.testing.fuzzcmd import add_parser as add_fuzz  # light: the campaign loads when it runs
@@ -831,7 +836,7 @@ def cmd_export(args) -> int:
     from verify.promela import export_promela
 
     try:
-        text = export_promela(graph, Options(max_delay=_max_delay(args.max_delay)))
+        text = export_promela(graph, Options(max_delay=_max_delay(args.max_delay)), gait=args.gait)
     except (_UsageExit, UsageError) as exc:  # what the export does not cover (too many legs, say): never exit 4
         print(f"hexnet export: {args.path}: {exc}", file=sys.stderr)
         return EXIT_INPUT
