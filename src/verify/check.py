@@ -228,7 +228,8 @@ def _check(graph: NetGraph, options: Options) -> Verdict:
     t0 = allowance.t0
     from hexnet.semantics import Semantics
 
-    Semantics(graph, options.mode).initial(gaits[0], quiescent=True)  # a network with no start state: said now
+    if options.mode is Mode.SYNC:  # a network whose messages never settle within a step has no start state:
+        Semantics(graph, options.mode).initial(gaits[0], quiescent=True)  # said before any search starts
     # The gait-switching search is independent of the others: on a second core it runs alongside.
     switching = alongside(_gait_switching, graph, options, gaits) if "gait-switching" in wanted else None
     try:

@@ -130,9 +130,11 @@ def test_timeout(family, capsys, n):
     --timeout (plus 30 ms of scheduling on a loaded machine), the search (``timing.search_s``) within what
     the building left; the CLI call returns within that plus its start-up, measured here as the same
     call stopped at depth 1 (load, compile, fork, the checker's set-up and report, JSON), allowed 1.5
-    times over for a busy machine. n = 10 has 1,024 states only: its budget is 0.1 s, the others' 0.5 s."""
-    budget = 0.1 if n == 10 else 0.5
-    _, startup = _partial(capsys, family[n], "--max-depth", "1")
+    times over for a busy machine. n = 10 has 1,024 states only: its budget is 0.1 s, the others' 0.5 s, or
+    twice what building the check took in that depth-1 call, if more: on a busy machine building a 40-leg
+    model can take over a second, and a budget spent before the search begins tests nothing here."""
+    first, startup = _partial(capsys, family[n], "--max-depth", "1")
+    budget = round(max(0.1 if n == 10 else 0.5, 2 * first["timing"]["seconds"]), 3)
     data, wall = _partial(capsys, family[n], "--timeout", str(budget))
     assert data["coverage"]["stopped_by"] == "timeout"
     # The search looks at the clock every 16 transitions (a few ms here); on a loaded machine the
@@ -154,6 +156,9 @@ def test_violations_found_before_the_budget_are_reported(family, capsys, budget)
     verdict is then 'violated' (exit 1), with the shortest counterexample, the other property not
     decided, and the same partial coverage."""
     props = ["--property", "adjacent-never-both-free", *HOLDS]
+    if budget[0] == "--timeout":  # at least three times what building the check takes on this machine now
+        first, _ = _partial(capsys, family[40], "--max-depth", "1")
+        budget = ["--timeout", str(round(max(2.0, 3 * first["timing"]["seconds"]), 3))]
     data, _ = _partial(capsys, family[40], *budget, props=props, rc_expected=1)
     assert data["verdict"] == "violated" and data["coverage"]["stopped_by"] is not None
     adjacency, exclusive = data["properties"]
