@@ -32,7 +32,7 @@ def test_mutant_is_rejected_with_the_right_property(name):
     assert cex is not None
     if prop in ("adjacent-never-both-free", "free-contact-exclusive", "cog-in-support", "no-leg-recovered-twice",
                 "no-deadlock", "bounded-fifo"):
-        _, violated = replay(Model(graph), cex.to_json())
+        _, violated = replay(Model(graph, gait=cex.gait), cex.to_json())  # in the gait whose search found it
         assert prop in violated
 
 

@@ -34,8 +34,9 @@ def test_every_invariant_counterexample_reproduces_in_sim2d(name):
     prop = EXPECTED[name]
     graph = hexnet.compile(hexnet.load(MUTANTS / f"{name}.yaml"))
     verdict = check(graph, Options(properties=(prop,), first_violation=True))
-    events = [step.event for step in verdict.properties[0].counterexample.steps]
-    played = replay_in_world(Model(graph), events, make_world("sim2d", graph, make_terrain("flat", size=(6.0, 3.0))))
+    cex = verdict.properties[0].counterexample
+    events = [step.event for step in cex.steps]
+    played = replay_in_world(Model(graph, gait=cex.gait), events, make_world("sim2d", graph, make_terrain("flat", size=(6.0, 3.0))))
     assert played.stuck is None
     assert [n for n, _t, _how in played.confirmed] == list(range(1, len(events) + 1))
     assert prop in played.violated

@@ -25,7 +25,7 @@ def _counterexample(path: str, prop: str):
     graph = hexnet.compile(hexnet.load(path))
     verdict = check(graph, Options(properties=(prop,), first_violation=True))
     cex = next(p.counterexample for p in verdict.properties if p.name == prop)
-    return graph, [st.event for st in cex.steps]
+    return graph, [st.event for st in cex.steps], cex.gait  # the gait whose search found it
 
 
 def _world(kind: str, graph):
@@ -35,8 +35,8 @@ def _world(kind: str, graph):
 @pytest.mark.parametrize("name", INVARIANT_MUTANTS)
 def test_every_invariant_counterexample_reproduces_in_the_kinematic_world(name):
     prop = EXPECTED[name]
-    graph, events = _counterexample(str(MUTANTS / f"{name}.yaml"), prop)
-    played = replay_in_world(Model(graph), events, _world("kinematic", graph))
+    graph, events, gait = _counterexample(str(MUTANTS / f"{name}.yaml"), prop)
+    played = replay_in_world(Model(graph, gait=gait), events, _world("kinematic", graph))
     assert played.stuck is None
     assert [n for n, _, _ in played.confirmed] == list(range(1, len(events) + 1))  # every event, in order
     assert prop in played.violated
@@ -45,15 +45,15 @@ def test_every_invariant_counterexample_reproduces_in_the_kinematic_world(name):
 
 
 def test_the_no_support_counterexample_reproduces_in_sim2d():
-    graph, events = _counterexample(str(MUTANTS / "no_support.yaml"), "adjacent-never-both-free")
-    played = replay_in_world(Model(graph), events, _world("sim2d", graph))
+    graph, events, gait = _counterexample(str(MUTANTS / "no_support.yaml"), "adjacent-never-both-free")
+    played = replay_in_world(Model(graph, gait=gait), events, _world("sim2d", graph))
     assert played.stuck is None and "adjacent-never-both-free" in played.violated
     assert played.confirmed[0][2] == "foothold crumbled in the world"  # the slip happened in the physics
 
 
 def test_a_world_that_cannot_follow_the_trace_is_reported_not_hidden():
-    graph, events = _counterexample(str(MUTANTS / "no_support.yaml"), "adjacent-never-both-free")
-    played = replay_in_world(Model(graph), events, _world("kinematic", graph), max_wait_s=0.2)
+    graph, events, gait = _counterexample(str(MUTANTS / "no_support.yaml"), "adjacent-never-both-free")
+    played = replay_in_world(Model(graph, gait=gait), events, _world("kinematic", graph), max_wait_s=0.2)
     assert played.stuck is not None and played.stuck[0] == len(played.confirmed) + 1
     assert "stroke_done" in played.stuck[1]
 

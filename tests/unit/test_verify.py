@@ -109,7 +109,7 @@ def test_violation_has_a_shortest_located_replayable_counterexample(no_support):
     short = check(no_support, Options(properties=("adjacent-never-both-free",),
                                       budget=Budget(max_depth=len(cex.steps) - 1)))
     assert short.properties[0].holds is None
-    again, violated = replay(Model(no_support), cex.to_json())
+    again, violated = replay(Model(no_support, gait=cex.gait), cex.to_json())
     assert "adjacent-never-both-free" in violated and len(again.steps) == len(cex.steps)
 
 
