@@ -268,7 +268,12 @@ def _check_gaits(graph: NetGraph, options: Options, allowance: Allowance, known:
     results: list[PropertyResult] = []
     for name in wanted:
         if name == "gait-switching":
-            results.append(dataclasses.replace(switching(), doc=known[name]))
+            if options.first_violation and any(r.holds is False for run in runs for r in run.results.values()):
+                switching.cancel()  # --first-violation: one is found; the switching search is not waited for
+                notes.append("--first-violation: the gait-switching search was stopped once a violation was found")
+                results.append(PropertyResult(name, None, known[name]))
+            else:
+                results.append(dataclasses.replace(switching(), doc=known[name]))
             continue
         per = [(run.gait, run.results[name]) for run in runs if name in run.results]
         combined = _combine(name, known[name], per)

@@ -25,7 +25,9 @@ def test_there_are_at_least_twelve_mutants():
 def test_mutant_is_rejected_with_the_right_property(name):
     prop = EXPECTED[name]
     graph = hexnet.compile(hexnet.load(MUTANTS / f"{name}.yaml"))
-    v = check(graph, Options(properties=(prop,)))
+    # Stop at the first violation (arbitration_exhibit's tripod alone is 885k states), but for the properties
+    # decided after the search, which need it whole.
+    v = check(graph, Options(properties=(prop,), first_violation=prop not in ("every-leg-recovers", "gait-cycles")))
     result = v.properties[0]
     assert v.verdict == "violated" and result.name == prop and result.holds is False
     cex = result.counterexample

@@ -107,6 +107,12 @@ def tally(request):
     assert compared >= MIN_COMPARED * total, table
 
 
+def _start(graph) -> tuple[str, ...]:
+    """The spec's start gait alone (the reference explorer starts there; the default check searches every gait)."""
+    raisers = [n for n in graph.nodes if n.kind == "raise_legs"]
+    return (str(raisers[0].param("gait", "free")),) if raisers else ()
+
+
 @settings(max_examples=5_000 if SOAK else 100, suppress_health_check=[HealthCheck.too_slow], deadline=None)
 @given(drawn=small_networks())
 def test_native_verdicts_equal_the_reference(tally, drawn):
@@ -125,6 +131,6 @@ def test_native_verdicts_equal_the_reference(tally, drawn):
     event(f"{legs} legs: compared")
     event(f"environment: {env_name}")
     props = tuple(p for p in SAFETY if p != "adjacent-never-both-free" or graph.robot.adjacency)
-    v = check(graph, Options(properties=props, environment=env))
+    v = check(graph, Options(properties=props, environment=env, gaits=_start(graph)))  # the reference's one start
     native = {p.name: p.holds for p in v.properties}
     assert native == {p: ref[p] for p in props}
