@@ -12,7 +12,7 @@ from hexnet.errors import UsageError, did_you_mean
 from hexnet.geometry import envelope_margin
 from hexnet.graph import NetGraph
 from hexnet.processes import alongside
-from hexnet.semantics import Event, EventKind, Mode, Percept
+from hexnet.semantics import Event, EventKind, Mode, Percept, Semantics
 from hexnet.spec.model import LinkKind
 from hexnet.vocabulary import FREE_GAIT, Phase
 from verify.counterexample import Counterexample, build
@@ -21,6 +21,7 @@ from verify.model import Environment, Model
 from verify.search import Allowance, Budget, BudgetSpent, Exploration, explore
 
 __all__ = ["Options", "PropertyResult", "Verdict", "check", "overall", "plan", "property_names", "selected_gaits",
+           "start_gait",
            "BUILTIN_PROPERTIES"]
 
 BUILTIN_PROPERTIES = {
@@ -173,6 +174,13 @@ def selected_gaits(graph: NetGraph, requested: Sequence[str] = ()) -> tuple[str 
     return tuple(dict.fromkeys(requested))
 
 
+def start_gait(graph: NetGraph) -> tuple[str, ...]:
+    """The spec's start gait alone (raise_legs' ``gait`` default, as ``Semantics.initial`` reads it), for a
+    search started there only; ``()`` for a network without raise_legs (every gait is then the same search)."""
+    raisers = [n for n in graph.nodes if n.kind == "raise_legs"]
+    return (str(raisers[0].param("gait", FREE_GAIT)),) if raisers else ()
+
+
 @dataclass
 class _GaitRun:
     """One gait's search: its model, what it explored, and the properties it decided."""
@@ -181,7 +189,6 @@ class _GaitRun:
     model: Model
     ex: Exploration
     results: dict[str, PropertyResult]
-    groups_seen: set = field(default_factory=set)
 
 
 def plan(graph: NetGraph, options: Options) -> tuple[dict[str, str], list[str], tuple[str | None, ...], list[str]]:
@@ -225,9 +232,6 @@ def gaits_assumption(gaits: Sequence[str | None], switching: bool) -> list[str]:
 def _check(graph: NetGraph, options: Options) -> Verdict:
     allowance = Allowance(options.budget)
     known, wanted, gaits, notes = plan(graph, options)
-    t0 = allowance.t0
-    from hexnet.semantics import Semantics
-
     if options.mode is Mode.SYNC:  # a network whose messages never settle within a step has no start state:
         Semantics(graph, options.mode).initial(gaits[0], quiescent=True)  # said before any search starts
     # The gait-switching search is independent of the others: on a second core it runs alongside.
@@ -345,7 +349,7 @@ def _search_gait(graph: NetGraph, options: Options, gait: str | None, wanted: li
     ex = explore(model, budget, keep_graph=liveness, response_movers=movers,
                  stop_on_finding=options.first_violation,
                  advance_check=_order_check(model, gait, groups, seen) if order else None)
-    run = _GaitRun(gait, model, ex, {}, seen)
+    run = _GaitRun(gait, model, ex, {})
     # --first-violation stops the search at a finding: what it did not find is then not decided.
     done = ex.complete and not (options.first_violation and ex.findings)
     for name in wanted:

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 import hexnet
-from verify.check import Options, check
+from verify.check import Options, check, start_gait
 from verify.counterexample import replay
 from verify.model import Model
 
@@ -30,19 +30,13 @@ def test_corpus_size_and_balance():
     assert verdicts.count("violated") >= len(CASES) // 2 and verdicts.count("holds") >= 25
 
 
-def _start_gait(graph) -> tuple[str, ...]:
-    """The spec's start gait alone: the figures are those of the search started there (the default check
-    searches every gait; these regression values predate it)."""
-    raisers = [n for n in graph.nodes if n.kind == "raise_legs"]
-    return (str(raisers[0].param("gait", "free")),) if raisers else ()
-
-
 @pytest.mark.parametrize("case", CASES, ids=lambda c: c.name)
 def test_check_corpus_case(case):
     """Exact verdicts, counts, depth and counterexample lengths; counterexamples replay."""
     expect = json.loads((case / "expect.json").read_text())
     graph = hexnet.compile(hexnet.load(case / "spec.yaml"))
-    v = check(graph, Options(properties=tuple(expect["properties"]), gaits=_start_gait(graph)))
+    # The figures are those of the search started in the spec's gait: they predate the check of every gait.
+    v = check(graph, Options(properties=tuple(expect["properties"]), gaits=start_gait(graph)))
     got = {
         "verdict": v.verdict, "states": v.states, "transitions": v.transitions, "depth": v.depth,
         "mode": v.mode, "max_delay": v.max_delay,

@@ -13,18 +13,8 @@ import pytest
 
 from hexnet import cli
 from hexnet.testing.strategies import to_yaml
+from test_check_limits_family import doubling  # the family's spec documents, defined there
 
-
-
-def doubling(n: int) -> dict:
-    """``n`` mutually adjacent legs with only their contact_leg (test_check_limits_family's family)."""
-    return {"version": 1, "name": f"doubling-{n}",
-            "robot": {"legs": n, "adjacency": [[a, b] for a in range(n) for b in range(a + 1, n)],
-                      "geometry": {"kind": "frame_walker", "body_length": 1.0, "body_width": 0.5, "tread": 1.0,
-                                   "stride": 0.1, "step_height": 0.3, "leg_stroke": 0.4, "mass": 30,
-                                   "min_margin": 0.0}},
-            "behaviors": {"contact_leg": {"exhibited_by": "operator"}},
-            "links": []}
 
 
 def _cli(capsys, *argv: str) -> tuple[int, str, str]:

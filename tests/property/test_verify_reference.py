@@ -26,7 +26,7 @@ import hexnet
 from hexnet.invariants import Invariants
 from hexnet.semantics import EventKind, Percept, Phase, Semantics
 from hexnet.testing.strategies import small_spec_documents, to_yaml
-from verify.check import Options, check
+from verify.check import Options, check, start_gait
 from verify.model import Environment
 
 SAFETY = ("adjacent-never-both-free", "cog-in-support", "no-deadlock")
@@ -107,12 +107,6 @@ def tally(request):
     assert compared >= MIN_COMPARED * total, table
 
 
-def _start(graph) -> tuple[str, ...]:
-    """The spec's start gait alone (the reference explorer starts there; the default check searches every gait)."""
-    raisers = [n for n in graph.nodes if n.kind == "raise_legs"]
-    return (str(raisers[0].param("gait", "free")),) if raisers else ()
-
-
 @settings(max_examples=5_000 if SOAK else 100, suppress_health_check=[HealthCheck.too_slow], deadline=None)
 @given(drawn=small_networks())
 def test_native_verdicts_equal_the_reference(tally, drawn):
@@ -131,6 +125,6 @@ def test_native_verdicts_equal_the_reference(tally, drawn):
     event(f"{legs} legs: compared")
     event(f"environment: {env_name}")
     props = tuple(p for p in SAFETY if p != "adjacent-never-both-free" or graph.robot.adjacency)
-    v = check(graph, Options(properties=props, environment=env, gaits=_start(graph)))  # the reference's one start
+    v = check(graph, Options(properties=props, environment=env, gaits=start_gait(graph)))  # the reference's one start
     native = {p.name: p.holds for p in v.properties}
     assert native == {p: ref[p] for p in props}
